@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 
 namespace gale {
 
@@ -77,66 +77,90 @@ DrydenTurbulence::DrydenTurbulence(const TurbulenceSettings& settings, const Vec
   p(0, 0) = 1.0 / (4.0 * lambda_ * lambda_ * lambda_);
   p(1, 1) = 1.0 / (4.0 * lambda_);
   noise_ = Eigen::Matrix2d(p - phi_ * p * phi_.transpose()).llt().matrixL();
-  // The same process run backwards in tau (the backward Markov model of a stationary process).
-  phiBack_ = p * phi_.transpose() * p.inverse();
-  noiseBack_ = Eigen::Matrix2d(p - phiBack_ * p * phiBack_.transpose()).llt().matrixL();
+  stationarySd_ = Eigen::Vector2d(std::sqrt(p(0, 0)), std::sqrt(p(1, 1)));
   // Output y = lambda^2 x1 + sqrt(3) lambda x2 has variance lambda; scale it to sigma^2.
   c_ << lambda_ * lambda_, std::sqrt(3.0) * lambda_;
   c_ *= settings.intensity / std::sqrt(lambda_);
 
-  // Stationary start at tau = 0.
-  const std::uint64_t seed = settings.seed;
-  State x0;
-  x0(0) = normal(seed, 0, 0);
-  for (int c = 0; c < 2; ++c) {
-    x0(1 + 2 * c) = std::sqrt(p(0, 0)) * normal(seed, 1 + 2 * c, 0);
-    x0(2 + 2 * c) = std::sqrt(p(1, 1)) * normal(seed, 2 + 2 * c, 0);
-  }
-  stateAhead_ = stateBehind_ = x0;
-  ahead_.push_back(output(x0));
-}
-
-DrydenTurbulence::State DrydenTurbulence::next(const State& x, std::int64_t k, bool forward) const {
-  const std::uint64_t seed = settings_.seed, dir = forward ? 0 : 8;
-  State y;
-  y(0) = a_ * x(0) + std::sqrt(1.0 - a_ * a_) * normal(seed, dir + 0, k);
-  for (int c = 0; c < 2; ++c) {
-    const Eigen::Vector2d n(normal(seed, dir + 1 + 2 * c, k), normal(seed, dir + 2 + 2 * c, k));
-    const Eigen::Vector2d xc = x.segment<2>(1 + 2 * c);
-    y.segment<2>(1 + 2 * c) = forward ? Eigen::Vector2d(phi_ * xc + noise_ * n)
-                                      : Eigen::Vector2d(phiBack_ * xc + noiseBack_ * n);
-  }
-  return y;
+  // Cross-fade over about 4 correlation times (40 points when h = 0.1 / lambda; more points when
+  // h is capped at 0.05 s for a slow field, at most 4096), and chunks of sixteen of those, so
+  // the cross-fades take 1/16 of the series. At most 4 x (65 536 + 4096) points, 6.7 MB.
+  blend_ = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::ceil(4.0 / lh)), 40, 4096);
+  chunk_ = std::max<std::int64_t>(4096, 16 * blend_);
+  cache_.resize(4);
+  for (Chunk& c : cache_) c.values.resize(static_cast<std::size_t>(chunk_ + blend_));
 }
 
 Vec3 DrydenTurbulence::output(const State& x) const {
   return Vec3(settings_.intensity * x(0), c_.dot(x.segment<2>(1)), c_.dot(x.segment<2>(3)));
 }
 
-void DrydenTurbulence::extendTo(std::int64_t k) const {
-  while (k >= static_cast<std::int64_t>(ahead_.size())) {
-    const auto i = static_cast<std::int64_t>(ahead_.size());
-    stateAhead_ = next(stateAhead_, i, true);
-    ahead_.push_back(output(stateAhead_));
+const DrydenTurbulence::Chunk& DrydenTurbulence::chunk(std::int64_t index) const {
+  ++clock_;
+  Chunk* slot = &cache_.front();
+  for (Chunk& c : cache_) {
+    if (c.valid && c.index == index) {
+      c.lastUse = clock_;
+      return c;
+    }
+    if (!c.valid || c.lastUse < slot->lastUse) slot = &c;
   }
-  while (-k > static_cast<std::int64_t>(behind_.size())) {
-    const auto i = static_cast<std::int64_t>(behind_.size()) + 1;
-    stateBehind_ = next(stateBehind_, i, false);
-    behind_.push_back(output(stateBehind_));
+  // Streams 0-4 drive the filters, 5-9 draw each chunk's stationary start; the counter runs
+  // over (chunk, point), so chunks share no noise.
+  const std::uint64_t seed = settings_.seed;
+  const auto counter = [&](std::int64_t i) {
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(index) *
+                                         static_cast<std::uint64_t>(chunk_ + blend_) +
+                                     static_cast<std::uint64_t>(i));
+  };
+  State x;
+  x(0) = normal(seed, 5, index);
+  for (int c = 0; c < 2; ++c) {
+    x(1 + 2 * c) = stationarySd_(0) * normal(seed, 6 + 2 * c, index);
+    x(2 + 2 * c) = stationarySd_(1) * normal(seed, 7 + 2 * c, index);
   }
+  const double noiseU = std::sqrt(1.0 - a_ * a_);
+  for (std::int64_t i = 0; i < chunk_ + blend_; ++i) {
+    if (i > 0) {
+      const std::int64_t k = counter(i);
+      x(0) = a_ * x(0) + noiseU * normal(seed, 0, k);
+      for (int c = 0; c < 2; ++c) {
+        const Eigen::Vector2d n(normal(seed, 1 + 2 * c, k), normal(seed, 2 + 2 * c, k));
+        x.segment<2>(1 + 2 * c) = phi_ * x.segment<2>(1 + 2 * c) + noise_ * n;
+      }
+    }
+    slot->values[static_cast<std::size_t>(i)] = output(x);
+  }
+  slot->index = index;
+  slot->valid = true;
+  slot->lastUse = clock_;
+  return *slot;
+}
+
+Vec3 DrydenTurbulence::point(std::int64_t index, std::int64_t i) const {
+  const Vec3 own = chunk(index).values[static_cast<std::size_t>(i)];
+  if (i >= blend_) return own;
+  // The first blend_ points of a chunk fade in over the tail of the one before it.
+  const Vec3 before = chunk(index - 1).values[static_cast<std::size_t>(chunk_ + i)];
+  const double theta = 0.5 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(blend_);
+  return std::cos(theta) * before + std::sin(theta) * own;
 }
 
 Vec3 DrydenTurbulence::components(double tau) const {
   const double s = tau / h_;
-  const double f = std::floor(s);
-  const auto k = static_cast<std::int64_t>(f);
-  extendTo(k);
-  extendTo(k + 1);
-  const auto value = [&](std::int64_t i) -> const Vec3& {
-    return i >= 0 ? ahead_[static_cast<std::size_t>(i)] : behind_[static_cast<std::size_t>(-i - 1)];
-  };
-  const double w = s - f;
-  return (1.0 - w) * value(k) + w * value(k + 1);
+  if (!std::isfinite(s)) return Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  const double m = static_cast<double>(chunk_);
+  const double chunkIndex = std::floor(s / m);
+  double within = s - chunkIndex * m;  // grid position inside the chunk, [0, chunk_)
+  within = std::clamp(within, 0.0, m - 1e-9 * m);
+  const double f = std::floor(within);
+  const double w = within - f;
+  // Far-away chunks (|tau| beyond about 1e17 s) wrap around: still finite, still stationary.
+  const auto index = static_cast<std::int64_t>(std::fmod(chunkIndex, 0x1p62));
+  const auto i = static_cast<std::int64_t>(f);
+  const Vec3 lo = point(index, i);
+  const Vec3 hi = i + 1 < chunk_ ? point(index, i + 1) : point(index + 1, 0);
+  return (1.0 - w) * lo + w * hi;
 }
 
 Vec3 DrydenTurbulence::at(const Vec3& p, double t) const {

@@ -2,6 +2,7 @@
 // spectrum, determinism; ISA air against the standard-atmosphere table.
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -110,6 +111,56 @@ TEST(DrydenTurbulence, FrozenFieldIsCarriedByTheMeanWind) {
   const DrydenTurbulence d(t, Vec3::UnitX(), 8.0);
   for (double time : {0.3, 5.0, 12.7})
     EXPECT_LT((d.at(Vec3(16, 0, 0), time + 2.0) - d.at(Vec3::Zero(), time)).norm(), 1e-12);
+}
+
+TEST(DrydenTurbulence, ChunkSeamsAreSmooth) {
+  // The series is made of independent chunks cross-faded into each other. Where a fade starts
+  // and where it ends, the grid-to-grid increments must look like the increments anywhere else:
+  // a plain cut from one chunk to the next would be a jump of variance 2 sigma^2 there, an order
+  // of magnitude above the usual increment (300 seams, 600 increments: RMS known within ~5 %).
+  TurbulenceSettings t;
+  t.intensity = 1.5;
+  t.lengthScale = 20.0;
+  const DrydenTurbulence d(t, Vec3::UnitX(), 10.0);
+  const double h = d.gridStep();
+  const std::int64_t m = d.chunkLength(), b = d.blendLength();
+  ASSERT_GT(b, 0);
+  ASSERT_GE(m, 16 * b);
+  Vec3 seam = Vec3::Zero(), interior = Vec3::Zero();
+  double nSeam = 0, nInterior = 0;
+  for (std::int64_t k = -150 * m; k < 150 * m; ++k) {
+    const Vec3 step = d.components(double(k + 1) * h) - d.components(double(k) * h);
+    const std::int64_t next = (((k + 1) % m) + m) % m;  // k + 1's position within its chunk
+    if (next == 0 || next == b) {
+      seam += step.cwiseProduct(step);
+      ++nSeam;
+    } else {
+      interior += step.cwiseProduct(step);
+      ++nInterior;
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    const double ratio = std::sqrt((seam[c] / nSeam) / (interior[c] / nInterior));
+    EXPECT_GT(ratio, 0.8) << c;
+    EXPECT_LT(ratio, 1.25) << c;
+  }
+}
+
+TEST(DrydenTurbulence, FarAwayPointsAreFiniteAndReproducible) {
+  // Memory does not grow with distance or time: a body 1e9 m downwind, or a time of 1e12 s,
+  // costs one chunk like any other; values stay the same after the cache has been churned.
+  TurbulenceSettings t;
+  t.seed = 3;
+  const DrydenTurbulence d(t, Vec3::UnitX(), 7.0);
+  const Vec3 near = d.at(Vec3(1, 2, 3), 4.0);
+  for (double x : {1e6, -1e9, 1e15, 1e300, -1e300}) {
+    EXPECT_TRUE(d.at(Vec3(x, 0, 0), 0.0).allFinite()) << x;
+    EXPECT_TRUE(d.at(Vec3::Zero(), x).allFinite()) << x;
+  }
+  EXPECT_EQ(d.at(Vec3(1, 2, 3), 4.0), near);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(d.at(Vec3(nan, 0, 0), 0.0).allFinite());
+  EXPECT_FALSE(d.at(Vec3::Zero(), std::numeric_limits<double>::infinity()).allFinite());
 }
 
 TEST(Wind, TurbulenceIsAddedOnlyWhenPrepared) {

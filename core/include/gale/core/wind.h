@@ -52,41 +52,63 @@ struct TurbulenceSettings {
 /// Dryden turbulence as a frozen field carried along the mean wind (Taylor's hypothesis): the
 /// velocity at point p and time t is the series value at tau = t - (p . d) / U, with d the mean
 /// wind direction. The series is generated on a fixed grid of tau (so it does not depend on the
-/// simulation step), lazily in both directions, and interpolated linearly. Copies carry their own
-/// series; one object must not be sampled from two threads at once.
+/// simulation step) and interpolated linearly.
+///
+/// Bounded memory at any tau: the series is made of chunks of chunkLength() grid points, each an
+/// independent stationary run of the shaping filters that starts from a state drawn from the
+/// chunk's own counter-based noise, so any chunk is generated without the ones before it. The
+/// last blendLength() points of a chunk overlap the next chunk and cross-fade into it with
+/// weights cos and sin of a quarter-turn ramp, which keeps the variance of independent runs
+/// (docs/aerodynamics.md, "Wind"). A few chunks are cached, all allocated on construction: no
+/// allocation while sampling, memory fixed whatever the distance or time. Values depend only on
+/// (settings, tau), not on the order of sampling. Copies carry their own cache; one object must
+/// not be sampled from two threads at once.
 class DrydenTurbulence {
  public:
   /// `meanDirection`: unit direction of the mean wind, the longitudinal axis u; the lateral axis
   /// v is horizontal and w = u x v. `speed`: convection speed U (m/s, > 0).
   DrydenTurbulence(const TurbulenceSettings& settings, const Vec3& meanDirection, double speed);
 
-  /// Turbulent velocity (m/s, world) at point p (m) and time t (s).
+  /// Turbulent velocity (m/s, world) at point p (m) and time t (s). NaN components when p or t
+  /// is not finite (so the fault surfaces where it is checked, never as a plausible wind).
   Vec3 at(const Vec3& p, double t) const;
 
-  /// Components (u, v, w) in m/s along the turbulence axes at series time tau (s).
+  /// Components (u, v, w) in m/s along the turbulence axes at series time tau (s); NaN for a
+  /// non-finite tau.
   Vec3 components(double tau) const;
 
   double gridStep() const { return h_; }          ///< Spacing of the generated series (s).
   double convectionSpeed() const { return speed_; }  ///< U (m/s).
   const TurbulenceSettings& settings() const { return settings_; }
+  /// Grid points per chunk: sixteen blend lengths, at least 4096.
+  std::int64_t chunkLength() const { return chunk_; }
+  /// Grid points over which one chunk cross-fades into the next (about 4 correlation times).
+  std::int64_t blendLength() const { return blend_; }
 
  private:
   using State = Eigen::Matrix<double, 5, 1>;  // u (1 state), v (2 states), w (2 states)
-  State next(const State& x, std::int64_t k, bool forward) const;
+  struct Chunk {
+    std::int64_t index = 0;
+    bool valid = false;
+    std::uint64_t lastUse = 0;
+    std::vector<Vec3> values;  // chunk_ + blend_ points from tau = index * chunk_ * h
+  };
   Vec3 output(const State& x) const;
-  void extendTo(std::int64_t k) const;
+  const Chunk& chunk(std::int64_t index) const;
+  Vec3 point(std::int64_t index, std::int64_t i) const;  // grid point i (0 <= i < chunk_)
 
   TurbulenceSettings settings_;
   Mat3 axes_;  // columns u, v, w
   double speed_, lambda_, h_;
-  // Exact discretisation of the shaping filters, forward and backward in tau.
+  std::int64_t chunk_ = 0, blend_ = 0;
+  // Exact discretisation of the shaping filters.
   double a_;                      // u: x_{k+1} = a x_k + sqrt(1 - a^2) n
-  Eigen::Matrix2d phi_, phiBack_;  // v, w: X_{k+1} = Phi X_k + L n
-  Eigen::Matrix2d noise_, noiseBack_;
+  Eigen::Matrix2d phi_;           // v, w: X_{k+1} = Phi X_k + L n
+  Eigen::Matrix2d noise_;
+  Eigen::Vector2d stationarySd_;  // standard deviations of the transverse filter states
   Eigen::RowVector2d c_;          // output row, scaled to variance sigma^2
-  mutable std::vector<Vec3> ahead_;   // tau = k h, k >= 0
-  mutable std::vector<Vec3> behind_;  // tau = -k h, k >= 1 (index k - 1)
-  mutable State stateAhead_, stateBehind_;
+  mutable std::vector<Chunk> cache_;
+  mutable std::uint64_t clock_ = 0;
 };
 
 /// Fluid velocity field.
