@@ -1,4 +1,4 @@
-add_executable(gale main.cpp run_command.cpp backends_command.cpp tunnel_command.cpp scene_commands.cpp compare_command.cpp)
+add_executable(gale main.cpp run_command.cpp backends_command.cpp tunnel_command.cpp scene_commands.cpp compare_command.cpp interrupt.cpp)
 target_link_libraries(gale PRIVATE gale::core gale::loaders gale::backends CLI11::CLI11 gale_warnings)
 target_compile_definitions(gale PRIVATE GALE_VERSION="${PROJECT_VERSION}")
 if(GALE_WITH_RENDER)

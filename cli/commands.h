@@ -1,7 +1,8 @@
 #pragma once
 // The subcommands of the `gale` program. Each add*Command registers its options on `app` and
 // returns the action to run when that subcommand was given. Exit status: 0 success, 1 a scene
-// or run error, 2 a usage error (bad flag value, unknown backend).
+// or run error (a numerical fault included), 2 a usage error (bad flag value, unknown backend),
+// 128 + N when stopped by signal N (130 for SIGINT; see interrupt.h).
 
 #include <functional>
 #include <optional>
@@ -9,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "gale/core/numerical_fault.h"
 #include "gale/loaders/scene_loader.h"
 
 namespace gale::cli {
@@ -24,6 +26,11 @@ struct Command {
 /// Loads a scene file, printing its warnings and, on failure, every `file:line:` error to
 /// standard error; empty on failure.
 std::optional<LoadedScene> loadSceneReporting(const std::string& path);
+
+/// Prints a numerical fault as `COMMAND: [on BACKEND: ]MESSAGE` plus what was kept, to standard
+/// error, and returns kRunError. The one way every command that steps a simulation reports it.
+int reportNumericalFault(const std::string& command, const NumericalFaultError& error,
+                         const std::string& backend, const std::string& kept);
 
 Command addRunCommand(CLI::App& app);
 Command addBackendsCommand(CLI::App& app);

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <numbers>
@@ -15,8 +14,10 @@
 #include <vector>
 
 #include "commands.h"
+#include "gale/core/atomic_file.h"
 #include "gale/core/simulation.h"
 #include "gale/loaders/scene_loader.h"
+#include "interrupt.h"
 #include "registry.h"
 #if GALE_HAVE_RENDER
 #include "gale/render/canvas.h"
@@ -59,11 +60,6 @@ double kineticEnergy(const BodySpec& b, const BodyState& s) {
 // m g.h relative to z = 0: -m (g . com).
 double potentialEnergy(const BodySpec& b, const BodyState& s, const Vec3& gravity) {
   return -b.mass * gravity.dot(s.com);
-}
-
-bool finiteState(const BodyState& s) {
-  return s.com.allFinite() && s.orientation.coeffs().allFinite() &&
-         s.linearVelocity.allFinite() && s.angularVelocity.allFinite();
 }
 
 std::string sci(double v) {
@@ -229,16 +225,33 @@ int compareScene(const CompareOptions& o) {
   if (!loadedOrError) return kRunError;
   LoadedScene& loaded = *loadedOrError;
 
-  std::ofstream csv;
+  // From here a signal only sets a flag (interrupt.h): the run stops after a whole step.
+  const InterruptGuard interrupts;
+  // The CSV goes to a temporary renamed into place when the run ends (early too, on a numerical
+  // fault or a signal: the rows so far are a valid table); removed on any other failure.
+  std::optional<AtomicFile> csvFile;
+  std::ostream* csv = nullptr;
   if (!o.csv.empty()) {
-    csv.open(o.csv);
-    if (!csv) {
-      std::cerr << "gale compare: cannot write " << o.csv << '\n';
+    try {
+      csvFile.emplace(o.csv);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "gale compare: " << e.what() << '\n';
       return kRunError;
     }
-    csv << "t,body,backend,reference,com_distance_m,orientation_deg\n";
-    csv.precision(10);
+    csv = &csvFile->stream();
+    *csv << "t,body,backend,reference,com_distance_m,orientation_deg\n";
+    csv->precision(10);
   }
+  const auto finishCsv = [&]() {
+    if (!csvFile) return 0;
+    try {
+      csvFile->commit();
+    } catch (const std::runtime_error& e) {
+      std::cerr << "gale compare: " << e.what() << '\n';
+      return kRunError;
+    }
+    return 0;
+  };
 
   std::vector<std::unique_ptr<Simulation>> sims;
   for (auto& b : backends) sims.push_back(std::make_unique<Simulation>(loaded.scene, *b));
@@ -251,7 +264,9 @@ int compareScene(const CompareOptions& o) {
   // divergence[i][b]: backend i (>= 1) against backend 0.
   std::vector<std::vector<Divergence>> divergence(sims.size(), std::vector<Divergence>(bodies));
   const double degrees = 180.0 / std::numbers::pi;
+  double measuredTime = 0.0;  // s, the last time measured (and written to the CSV)
   const auto measure = [&](double t) {
+    measuredTime = t;
     for (std::size_t i = 1; i < sims.size(); ++i) {
       for (std::size_t b = 0; b < bodies; ++b) {
         const BodyState& ref = sims[0]->states()[b];
@@ -263,8 +278,8 @@ int compareScene(const CompareOptions& o) {
         v.finalCom = d;
         v.maxAngle = std::max(v.maxAngle, angle);
         if (!v.firstOver && d > o.maxDivergence) v.firstOver = t;
-        if (csv.is_open()) {
-          csv << t << ',' << scene.bodies[b].name << ',' << names[i] << ',' << names[0] << ','
+        if (csv) {
+          *csv << t << ',' << scene.bodies[b].name << ',' << names[i] << ',' << names[0] << ','
               << d << ',' << angle * degrees << '\n';
         }
       }
@@ -272,29 +287,42 @@ int compareScene(const CompareOptions& o) {
   };
   measure(0.0);
   const long steps = std::lround(o.duration / o.dt);
+  const bool picturesWanted = !o.png.empty() || !o.chart.empty();
+  const std::string noPictures = picturesWanted ? "; no pictures written" : "";
   for (long k = 1; k <= steps; ++k) {
     for (std::size_t i = 0; i < sims.size(); ++i) {
-      sims[i]->step(o.dt);
-      for (std::size_t b = 0; b < bodies; ++b) {
-        if (!finiteState(sims[i]->states()[b])) {
-          std::cerr << "gale compare: body '" << scene.bodies[b].name << "' has a non-finite "
-                    << "state on " << names[i] << " at step " << k << " (t = " << sims[i]->time()
-                    << " s); stopping\n";
-          return kRunError;
-        }
+      try {
+        sims[i]->step(o.dt);
+      } catch (const NumericalFaultError& e) {
+        // The rows so far (up to the previous step, all finite) are kept.
+        if (const int rc = finishCsv(); rc != 0) return rc;
+        return reportNumericalFault(
+            "gale compare", e, names[i],
+            (csv ? o.csv + " ends at t = " + fixed(measuredTime, 6) + " s"
+                 : std::string("nothing written")) +
+                noPictures);
       }
 #if GALE_HAVE_RENDER
       histories[i].record(*sims[i]);
 #endif
     }
     measure(sims[0]->time());
+    if (interruptSignal() != 0) break;
   }
-  if (csv.is_open()) {
-    csv.flush();
-    if (!csv) {
+  if (csv) {
+    csv->flush();
+    if (!*csv) {
       std::cerr << "gale compare: writing " << o.csv << " failed\n";
       return kRunError;
     }
+  }
+  if (const int rc = finishCsv(); rc != 0) return rc;
+  if (interruptSignal() != 0) {
+    std::cerr << "gale compare: " << signalName(interruptSignal()) << ": stopped after step "
+              << sims[0]->stepCount() << " (t = " << sims[0]->time() << " s)"
+              << (csv ? "; " + o.csv + " holds the rows up to there" : std::string())
+              << noPictures << '\n';
+    return interruptedExitStatus();
   }
 
   // Report.

@@ -1,5 +1,7 @@
 // The `gale` command-line program. Each subcommand lives in its own file (commands.h).
 
+#include <exception>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -23,7 +25,14 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : gale::cli::kUsageError;
   }
-  for (const gale::cli::Command& c : commands)
-    if (c.app->parsed()) return c.action();
+  // An error no command reports itself ends here, after the stack is unwound: every output file
+  // still being written is a temporary that its owner then removes (gale/core/atomic_file.h).
+  try {
+    for (const gale::cli::Command& c : commands)
+      if (c.app->parsed()) return c.action();
+  } catch (const std::exception& e) {
+    std::cerr << "gale: " << e.what() << '\n';
+    return gale::cli::kRunError;
+  }
   return gale::cli::kUsageError;
 }

@@ -14,11 +14,14 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
 
 #include "commands.h"
+#include "gale/core/atomic_file.h"
+#include "interrupt.h"
 
 namespace gale::cli {
 
@@ -530,12 +533,21 @@ int RunPictures::writeSequence(const Scene& scene,
     }
   }
   FILE* video = nullptr;
+  // ffmpeg writes a temporary beside the video (its name ends like the target's, so ffmpeg picks
+  // the same container), renamed into place once ffmpeg succeeded.
+  std::optional<AtomicFile> videoFile;
   if (!flags_.video.empty()) {
+    try {
+      videoFile.emplace(flags_.video);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "gale run: " << e.what() << '\n';
+      return kRunError;
+    }
     const std::string command =
         shellQuote(findOnPath("ffmpeg")) + " -y -loglevel error -f rawvideo -pix_fmt rgb24 -s " +
         std::to_string(width_) + "x" + std::to_string(height_) + " -r " +
         significant(flags_.fps) + " -i - -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -pix_fmt yuv420p " +
-        shellQuote(flags_.video);
+        shellQuote(videoFile->tempPath());
     std::signal(SIGPIPE, SIG_IGN);  // a failing ffmpeg shows as a write error, not a crash
     video = popen(command.c_str(), "w");
     if (video == nullptr) {
@@ -545,6 +557,13 @@ int RunPictures::writeSequence(const Scene& scene,
   }
   bool videoOk = true;
   for (std::size_t k = 0; k < frames_.size(); ++k) {
+    if (interruptSignal() != 0) {
+      // Frames written so far stay (each one whole); the video's temporary is removed.
+      if (video != nullptr) pclose(video);
+      std::cerr << "gale run: " << signalName(interruptSignal()) << ": stopped after " << k
+                << " of " << frames_.size() << " frames\n";
+      return interruptedExitStatus();
+    }
     const Sample& s = frames_[k];
     const render::Camera camera = cameraFor(scene, s, automatic);
     const Sample* one[] = {&s};
@@ -565,6 +584,12 @@ int RunPictures::writeSequence(const Scene& scene,
     if (!videoOk || status != 0) {
       std::cerr << "gale run: ffmpeg failed to write " << flags_.video << " (status " << status
                 << ")\n";
+      return kRunError;
+    }
+    try {
+      videoFile->commit();
+    } catch (const std::runtime_error& e) {
+      std::cerr << "gale run: " << e.what() << '\n';
       return kRunError;
     }
   }

@@ -10,9 +10,11 @@
 #include <string>
 
 #include "commands.h"
+#include "gale/core/atomic_file.h"
 #include "gale/core/simulation.h"
 #include "gale/core/trajectory.h"
 #include "gale/loaders/scene_loader.h"
+#include "interrupt.h"
 #include "registry.h"
 #if GALE_HAVE_RENDER
 #include "render_options.h"
@@ -79,15 +81,29 @@ void printStats(const RunStats& r, const Simulation& sim, const std::string& bac
                stepping > 0.0 ? sim.time() / stepping : 0.0);
 }
 
-// Index of the first body with a non-finite state, or -1.
-long firstNonFinite(std::span<const BodyState> states) {
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    const BodyState& s = states[i];
-    if (!s.com.allFinite() || !s.orientation.coeffs().allFinite() ||
-        !s.linearVelocity.allFinite() || !s.angularVelocity.allFinite())
-      return static_cast<long>(i);
+std::string shortNumber(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", v);
+  return buffer;
+}
+
+// Flushes the CSV and, for a file, renames it into place; 0, or kRunError with the reason.
+int finishCsv(const RunOptions& o, std::ostream* csvOut, std::optional<AtomicFile>& csvFile) {
+  if (!csvOut) return 0;
+  csvOut->flush();
+  if (!*csvOut) {
+    std::cerr << "gale run: writing " << o.csv << " failed\n";
+    return kRunError;
   }
-  return -1;
+  if (csvFile) {
+    try {
+      csvFile->commit();
+    } catch (const std::runtime_error& e) {
+      std::cerr << "gale run: " << e.what() << '\n';
+      return kRunError;
+    }
+  }
+  return 0;
 }
 
 int runScene(const RunOptions& o) {
@@ -129,17 +145,27 @@ int runScene(const RunOptions& o) {
   }
 #endif
 
-  std::ofstream csvFile;
+  // From here a signal only sets a flag (interrupt.h): the run stops after a whole sample.
+  const InterruptGuard interrupts;
+  // The CSV goes to a temporary beside the target, renamed into place when the run ends (also
+  // when it ends early on a numerical fault or a signal, the samples so far being a valid CSV);
+  // on any other failure it is removed, and an existing file at the target is never touched.
+  std::optional<AtomicFile> csvFile;
   std::ostream* csvOut = nullptr;
   if (o.csv == "-") {
     csvOut = &std::cout;
   } else if (!o.csv.empty()) {
-    csvFile.open(o.csv);
-    if (!csvFile) {
+    try {
+      csvFile.emplace(o.csv);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "gale run: " << e.what() << '\n';
+      return kRunError;
+    }
+    csvOut = &csvFile->stream();
+    if (!*csvOut) {
       std::cerr << "gale run: cannot write " << o.csv << '\n';
       return kRunError;
     }
-    csvOut = &csvFile;
   }
 
   SimulationOptions simOptions;
@@ -161,28 +187,47 @@ int runScene(const RunOptions& o) {
     stats.output += secondsSince(outputStart);
   }
 #endif
+#if GALE_HAVE_RENDER
+  const bool picturesWanted = pictures.wanted();
+#else
+  const bool picturesWanted = false;
+#endif
+  const std::string noPictures = picturesWanted ? "; no pictures written" : "";
+  std::uint64_t written = 0;  // the step of the last sample in the CSV
   for (long k = 1; k <= steps; ++k) {
-    sim.step(o.dt);
-    if (const long bad = firstNonFinite(sim.states()); bad >= 0) {
-      std::cerr << "gale run: body '" << sim.scene().bodies[bad].name
-                << "' has a non-finite state at step " << k << " (t = " << sim.time()
-                << " s); stopping\n";
-      return kRunError;
+    try {
+      sim.step(o.dt);
+    } catch (const NumericalFaultError& e) {
+      // The simulation still holds the last finite states: they end the CSV.
+      if (writer && written != sim.stepCount()) writer->write(sim.time(), sim.scene(), sim.states());
+      if (const int rc = finishCsv(o, csvOut, csvFile); rc != 0) return rc;
+      return reportNumericalFault(
+          "gale run", e, o.backend,
+          (csvOut ? "the CSV ends at the last finite sample (t = " + shortNumber(sim.time()) + " s)"
+                  : std::string("nothing written")) +
+              noPictures);
     }
     const StatsClock::time_point outputStart = o.stats ? StatsClock::now() : runStart;
-    if (writer && (k % o.every == 0 || k == steps)) writer->write(sim.time(), sim.scene(), sim.states());
+    const bool interrupted = interruptSignal() != 0;
+    const bool last = k == steps || interrupted;
+    if (writer && (k % o.every == 0 || last)) {
+      writer->write(sim.time(), sim.scene(), sim.states());
+      written = sim.stepCount();
+    }
 #if GALE_HAVE_RENDER
     if (pictures.wanted()) pictures.observe(sim);
 #endif
     if (o.stats) stats.output += secondsSince(outputStart);
+    if (interrupted) break;
   }
   const StatsClock::time_point finishStart = StatsClock::now();
-  if (csvOut) {
-    csvOut->flush();
-    if (!*csvOut) {
-      std::cerr << "gale run: writing " << o.csv << " failed\n";
-      return kRunError;
-    }
+  if (const int rc = finishCsv(o, csvOut, csvFile); rc != 0) return rc;
+  if (interruptSignal() != 0) {
+    std::cerr << "gale run: " << signalName(interruptSignal()) << ": stopped after step "
+              << sim.stepCount() << " (t = " << sim.time() << " s)"
+              << (csvFile ? "; " + o.csv + " holds the samples up to there" : std::string())
+              << noPictures << '\n';
+    return interruptedExitStatus();
   }
 #if GALE_HAVE_RENDER
   if (const int rc = pictures.finish(sim); rc != 0) return rc;

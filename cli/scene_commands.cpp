@@ -1,13 +1,13 @@
 // `gale check SCENE`: validate a scene and print a summary without running it.
 // `gale export SCENE [-o FILE]`: write the loaded scene back in the scene format.
 
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <string>
 
 #include "commands.h"
+#include "gale/core/atomic_file.h"
 #include "gale/loaders/scene_loader.h"
 #include "gale/loaders/scene_writer.h"
 
@@ -22,6 +22,13 @@ std::optional<LoadedScene> loadSceneReporting(const std::string& path) {
     std::cerr << e.what() << '\n';
     return std::nullopt;
   }
+}
+
+int reportNumericalFault(const std::string& command, const NumericalFaultError& error,
+                         const std::string& backend, const std::string& kept) {
+  std::cerr << command << ": " << (backend.empty() ? "" : "on " + backend + ": ") << error.what()
+            << "; stopping" << (kept.empty() ? "" : "; " + kept) << '\n';
+  return kRunError;
 }
 
 namespace {
@@ -71,11 +78,12 @@ int exportScene(const std::string& path, const std::string& output) {
     writeScene(loaded->scene, std::cout);
     return std::cout ? 0 : kRunError;
   }
-  std::ofstream out(output);
-  writeScene(loaded->scene, out);
-  out.flush();
-  if (!out) {
-    std::cerr << "gale export: cannot write " << output << '\n';
+  try {
+    AtomicFile out(output);
+    writeScene(loaded->scene, out.stream());
+    out.commit();
+  } catch (const std::runtime_error& e) {
+    std::cerr << "gale export: " << e.what() << '\n';
     return kRunError;
   }
   return 0;

@@ -1,10 +1,12 @@
 add_library(gale_core
   src/aero_model.cpp
+  src/atomic_file.cpp
   src/backend.cpp
   src/scene.cpp
   src/shape.cpp
   src/flat_plate.cpp
   src/fluid.cpp
+  src/numerical_fault.cpp
   src/simulation.cpp
   src/sphere.cpp
   src/stabilise.cpp

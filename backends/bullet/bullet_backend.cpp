@@ -182,9 +182,12 @@ struct BulletBackend::Impl {
   // The Bullet bodies of a joint between gale bodies a and b: `first` is always dynamic;
   // `second` is b's body, or worldBody when b is null or static, or when a is static (then
   // `first` is b's body and `swapped` is set). The base class guarantees one dynamic body.
+  // `staticSide` is the static gale body's own Bullet object when one side is static (the
+  // constraint goes to worldBody, so Bullet would not know the two are linked).
   struct JointBodies {
     btRigidBody* first = nullptr;
     btRigidBody* second = nullptr;
+    btRigidBody* staticSide = nullptr;
     bool swapped = false;
   };
   JointBodies jointBodies(BodyId a, BodyId b) const {
@@ -193,19 +196,25 @@ struct BulletBackend::Impl {
     if (bodies[a.index].isStatic) {
       jb.first = bodies[b.index].rigid.get();
       jb.second = worldBody.get();
+      jb.staticSide = bodies[a.index].rigid.get();
       jb.swapped = true;
     } else {
       jb.first = bodies[a.index].rigid.get();
       jb.second = bDynamic ? bodies[b.index].rigid.get() : worldBody.get();
+      if (b.valid() && !bDynamic) jb.staticSide = bodies[b.index].rigid.get();
     }
     return jb;
   }
 
   // Adds a joint with the solver settings every joint gets; collisions between its two bodies
-  // are disabled.
-  JointId addJoint(std::unique_ptr<btTypedConstraint> joint) {
+  // are disabled, also when one of them is a static body.
+  JointId addJoint(std::unique_ptr<btTypedConstraint> joint, const JointBodies& jb) {
     // Joint rows get their own iteration count (see doCreateBallJoint; contacts keep 10).
     joint->setOverrideNumSolverIterations(kJointSolverIterations);
+    if (jb.staticSide) {
+      jb.first->setIgnoreCollisionCheck(jb.staticSide, true);
+      jb.staticSide->setIgnoreCollisionCheck(jb.first, true);
+    }
     world->addConstraint(joint.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
     const JointId id{static_cast<std::uint32_t>(joints.size())};
     joints.push_back(std::move(joint));
@@ -337,7 +346,7 @@ JointId BulletBackend::doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAn
   // step. Together: 0.3 mm and < 1 % for that ball; a rod double pendulum 1.0 mm instead of 3.4.
   // (kJointSolverIterations is set by addJoint.)
   joint->setParam(BT_CONSTRAINT_ERP, kJointErp);
-  return m.addJoint(std::move(joint));
+  return m.addJoint(std::move(joint), jb);
 }
 
 JointId BulletBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
@@ -376,7 +385,7 @@ JointId BulletBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldA
     hinge->setLimit(limits->lower, limits->upper, kHingeStopSoftness, kHingeStopBias,
                     kHingeStopRelaxation);
   }
-  return m.addJoint(std::move(hinge));
+  return m.addJoint(std::move(hinge), jb);
 }
 
 JointId BulletBackend::doCreateFixedJoint(BodyId a, BodyId b) {
@@ -404,7 +413,7 @@ JointId BulletBackend::doCreateFixedJoint(BodyId a, BodyId b) {
     fixed->setParam(BT_CONSTRAINT_STOP_ERP, kJointErp, axis);
     fixed->setParam(BT_CONSTRAINT_STOP_CFM, 0.0, axis);
   }
-  return m.addJoint(std::move(fixed));
+  return m.addJoint(std::move(fixed), jb);
 }
 
 void BulletBackend::doAddForces(std::span<const AppliedForce> forces) {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "ode/ode_backend.h"
 
 #include <ode/ode.h>
@@ -58,6 +59,24 @@ constexpr dReal kBounceVelocity = 0.1;
 // Most contacts generated per geom pair: a box face on a plane needs 4, a little spare for
 // box-box edges.
 constexpr int kMaxContactsPerPair = 8;
+
+// Solver choice, made again every step from that step's contact count.
+// dWorldStep solves each island of touching or jointed bodies directly (Dantzig LCP on a dense
+// matrix): exact joints and contacts, but its time grows as the cube of the island's constraint
+// rows (3 per contact with friction). A pile of particles is one island with thousands of
+// contacts: the 1000 spheres of scenes/particles.scene, once settled, took 0.5 to 1.5 s a step.
+// dWorldQuickStep (projected successive over-relaxation) costs time linear in the rows per
+// iteration. So: up to kQuickStepContacts contacts in a step (about 200 rows, a dense solve of
+// well under a millisecond) the direct solver keeps every small scene exact, joints and mass
+// ratios included; above it, the iterative one. Joints do not count, so a long chain hanging
+// free stays on the direct solver. docs/architecture.md, "The ODE adapter".
+constexpr int kQuickStepContacts = 64;
+// Iterations of dWorldQuickStep (ODE's own default, set explicitly). With it the particle scene
+// ran 100 000 steps finite, above the ground and far inside its energy bound, with energies
+// within 0.2 % of Bullet's (tests/backends/soak_test.cpp, docs/reliability.md).
+constexpr int kQuickStepIterations = 20;
+// Over-relaxation of dWorldQuickStep (ODE's default 1.3, set explicitly).
+constexpr dReal kQuickStepSor = 1.3;
 
 // ---------------------------------------------------------------------------------------------
 // Process-wide ODE initialisation, reference counted across all live backends.
@@ -143,6 +162,7 @@ struct JointBodies {
   dBodyID first = nullptr;   ///< Never null.
   dBodyID second = nullptr;  ///< Null: the world (b null or static, or a static).
   bool swapped = false;      ///< first is b's body (a was static, so it is the world).
+  dGeomID staticGeom = nullptr;  ///< The static side's geom, when one side is a static body.
 };
 
 }  // namespace
@@ -167,6 +187,7 @@ struct OdeBackend::Impl {
   Surface groundSurface{0.5, 0.0};
   std::vector<Body> bodies;
   std::vector<dJointID> joints;  // Owned by the world; kept to count ids.
+  int stepContacts = 0;          // Contact joints made for the current step.
 
   Impl() {
     ensureThreadData();
@@ -182,6 +203,8 @@ struct OdeBackend::Impl {
     dWorldSetAngularDamping(world, 0.0);
     dWorldSetContactSurfaceLayer(world, kContactSurfaceLayer);
     dWorldSetContactMaxCorrectingVel(world, kContactMaxCorrectingVel);
+    dWorldSetQuickStepNumIterations(world, kQuickStepIterations);
+    dWorldSetQuickStepW(world, kQuickStepSor);
     // A hash space: near-linear broadphase for many small bodies. Cells from 2^-6 m (paper
     // scraps) to 2^10 m; the infinite ground plane is handled by the space as a big geom.
     space = dHashSpaceCreate(nullptr);
@@ -210,8 +233,27 @@ struct OdeBackend::Impl {
     if (!jb.first) {
       std::swap(jb.first, jb.second);
       jb.swapped = true;
+      jb.staticGeom = bodies[a.index].geom;
+    } else if (b.valid() && !jb.second) {
+      jb.staticGeom = bodies[b.index].geom;
     }
     return jb;
+  }
+
+  // ODE joins a body to a static one by joining it to the world, so dAreConnected cannot tell
+  // that the two are linked: such pairs are kept here (sorted) and skipped in collidePair.
+  std::vector<std::pair<dBodyID, dGeomID>> staticLinks;
+
+  void noteJoint(const JointBodies& jb) {
+    if (!jb.staticGeom) return;
+    const std::pair<dBodyID, dGeomID> link{jb.first, jb.staticGeom};
+    const auto at = std::lower_bound(staticLinks.begin(), staticLinks.end(), link);
+    if (at == staticLinks.end() || *at != link) staticLinks.insert(at, link);
+  }
+
+  bool linkedToStatic(dBodyID body, dGeomID staticGeom) const {
+    return !staticLinks.empty() &&
+           std::binary_search(staticLinks.begin(), staticLinks.end(), std::pair{body, staticGeom});
   }
 
   BodyState stateOf(const Body& b) const {
@@ -234,8 +276,11 @@ struct OdeBackend::Impl {
     dBodyID b2 = dGeomGetBody(g2);
     if (!b1 && !b2) return;  // Static-static (ground included): nothing can move.
     if (b1 == b2) return;    // Two geoms of one body.
-    // Jointed bodies do not collide (dAreConnectedExcluding needs two non-null bodies).
+    // Jointed bodies do not collide (dAreConnectedExcluding needs two non-null bodies), nor do
+    // a body and a static body it is jointed to.
     if (b1 && b2 && dAreConnectedExcluding(b1, b2, dJointTypeContact)) return;
+    if (!b1 && linkedToStatic(b2, g1)) return;
+    if (!b2 && linkedToStatic(b1, g2)) return;
 
     dContact contact[kMaxContactsPerPair];
     const int n = dCollide(g1, g2, kMaxContactsPerPair, &contact[0].geom, sizeof(dContact));
@@ -258,6 +303,7 @@ struct OdeBackend::Impl {
       dJointID j = dJointCreateContact(world, contacts, &contact[i]);
       dJointAttach(j, b1, b2);
     }
+    stepContacts += n;
   }
 };
 
@@ -354,6 +400,7 @@ JointId OdeBackend::doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAncho
   dJointID j = dJointCreateBall(m.world, nullptr);
   dJointAttach(j, jb.first, jb.second);
   dJointSetBallAnchor(j, worldAnchor.x(), worldAnchor.y(), worldAnchor.z());
+  m.noteJoint(jb);
   m.joints.push_back(j);
   return JointId{static_cast<std::uint32_t>(m.joints.size() - 1)};
 }
@@ -378,6 +425,7 @@ JointId OdeBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnch
   dJointAttach(j, jb.first, jb.second);
   dJointSetHingeAnchor(j, worldAnchor.x(), worldAnchor.y(), worldAnchor.z());
   dJointSetHingeAxis(j, axis.x(), axis.y(), axis.z());
+  m.noteJoint(jb);
   if (limits) {
     // Lo before Hi: ODE ignores stops while lo > hi, and hi starts at +infinity.
     dJointSetHingeParam(j, dParamLoStop, limits->lower);
@@ -400,6 +448,7 @@ JointId OdeBackend::doCreateFixedJoint(BodyId a, BodyId b) {
   dJointID j = dJointCreateFixed(m.world, nullptr);
   dJointAttach(j, jb.first, jb.second);
   dJointSetFixed(j);
+  m.noteJoint(jb);
   // The fixed joint has its own ERP and CFM (copied from the world at creation): set explicitly.
   dJointSetFixedParam(j, dParamERP, kWorldErp);
   dJointSetFixedParam(j, dParamCFM, kWorldCfm);
@@ -420,12 +469,19 @@ void OdeBackend::doAddForces(std::span<const AppliedForce> forces) {
 void OdeBackend::doStep(double dt) {
   ensureThreadData();
   Impl& m = *impl_;
+  m.stepContacts = 0;
   dSpaceCollide(m.space, &m, &Impl::nearCallback);
   // dWorldStep solves the constraints directly (Dantzig LCP): joints and contacts hold exactly
   // each step, unlike dWorldQuickStep's iterative solver, whose error grows with mass ratios
-  // (a light paper card on a heavy body). gale scenes have few bodies, so its cost is fine.
-  // ODE clears every body's force and torque accumulator after this call.
-  dWorldStep(m.world, dt);
+  // (a light paper card on a heavy body). Its cost grows as the cube of an island's constraint
+  // rows, so a step with many contacts (a pile of particles) takes the iterative solver
+  // instead (kQuickStepContacts above). Either call clears every body's force and torque
+  // accumulator.
+  if (m.stepContacts > kQuickStepContacts) {
+    dWorldQuickStep(m.world, dt);
+  } else {
+    dWorldStep(m.world, dt);
+  }
   dJointGroupEmpty(m.contacts);
 }
 

@@ -6,9 +6,11 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "gale/core/atomic_file.h"
 #include "gale/render/renderer.h"
 
 namespace gale::render {
@@ -64,9 +66,23 @@ void writePng(const Image& image, const std::string& path) {
     }
   }
   cairo_surface_mark_dirty(surface.get());
-  if (const cairo_status_t status = cairo_surface_write_to_png(surface.get(), path.c_str());
+  // Into a temporary beside `path`, renamed into place once complete (gale/core/atomic_file.h):
+  // a failed or interrupted write never leaves a half-written PNG, nor touches an existing one.
+  std::optional<AtomicFile> file;
+  try {
+    file.emplace(path);
+  } catch (const std::runtime_error& e) {
+    fail("writePng", path, e.what());
+  }
+  if (const cairo_status_t status =
+          cairo_surface_write_to_png(surface.get(), file->tempPath().c_str());
       status != CAIRO_STATUS_SUCCESS) {
-    fail("writePng", path, "cannot write: " + statusText(status));
+    fail("writePng", path, "cannot write: " + statusText(status));  // `file` removes the temporary
+  }
+  try {
+    file->commit();
+  } catch (const std::runtime_error& e) {
+    fail("writePng", path, e.what());
   }
 }
 

@@ -13,31 +13,19 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_run.h"
+
 #include "registry.h"
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
+using Result = gale::testing::CliResult;
 
-Result run(const std::string& args) {
-  const std::string command = std::string(GALE_CLI) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+Result run(const std::string& args, const std::string& env = "") {
+  return gale::testing::runCli(args, env);
 }
 
-std::string scene(const std::string& name) {
-  return std::string(GALE_SOURCE_DIR) + "/scenes/" + name + ".scene";
-}
+std::string scene(const std::string& name) { return gale::testing::shippedScene(name); }
 
 std::string tempPath(const std::string& name) {
   return std::string(GALE_BINARY_DIR) + "/cli_test_" + name;

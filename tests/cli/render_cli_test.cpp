@@ -16,33 +16,21 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_run.h"
+
 #include "registry.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
+using Result = gale::testing::CliResult;
 
 Result run(const std::string& args, const std::string& env = "") {
-  const std::string command = env + (env.empty() ? "" : " ") + GALE_CLI + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.output.append(buffer, n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return gale::testing::runCli(args, env);
 }
 
-std::string scene(const std::string& name) {
-  return std::string(GALE_SOURCE_DIR) + "/scenes/" + name + ".scene";
-}
+std::string scene(const std::string& name) { return gale::testing::shippedScene(name); }
 
 // A fresh, empty scratch directory in this build's tree.
 fs::path scratch(const std::string& name) {

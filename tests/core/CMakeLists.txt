@@ -1,5 +1,5 @@
 gale_add_test(core_test
-  SOURCES aero_test.cpp shape_test.cpp stabilise_test.cpp simulation_test.cpp trajectory_test.cpp wind_test.cpp
+  SOURCES aero_test.cpp atomic_file_test.cpp numerical_fault_test.cpp shape_test.cpp stabilise_test.cpp simulation_test.cpp trajectory_test.cpp wind_test.cpp
   LIBS gale::core)
 gale_add_test(core_fast_path_test
   SOURCES aero_fast_path_test.cpp

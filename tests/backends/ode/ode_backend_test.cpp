@@ -344,13 +344,16 @@ TEST(OdeBackend, BallJointToStaticBodyHoldsToTheWorld) {
   const Vec3 anchor(0.0, 0.0, 2.0);
   ode.createBallJoint(fixed, moving, anchor);
   const Vec3 local = toLocal(ode.state(moving), anchor);
-  double maxGap = 0.0;
+  double maxGap = 0.0, lowest = bob.position.z();
   for (int i = 0; i < 1000; ++i) {
     ode.step(0.002);
     maxGap = std::max(maxGap, (toWorld(ode.state(moving), local) - anchor).norm());
+    lowest = std::min(lowest, ode.state(moving).com.z());
   }
   EXPECT_LT(maxGap, 1e-3);
-  EXPECT_LT(ode.state(moving).com.z(), 1.5);
+  // It swung down (through the post: a body does not collide with a static body it is
+  // jointed to) to about 0.8 m below the anchor.
+  EXPECT_LT(lowest, 1.3);
   expectNear(ode.state(fixed).position, post.position, 0.0, "static post");
 }
 

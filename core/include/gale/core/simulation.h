@@ -3,12 +3,14 @@
 /// The simulation loop: aerodynamic forces from core, one engine step from the backend.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "gale/core/aero.h"
 #include "gale/core/aero_model.h"
 #include "gale/core/backend.h"
+#include "gale/core/numerical_fault.h"
 #include "gale/core/scene.h"
 
 namespace gale {
@@ -39,7 +41,17 @@ class Simulation {
   /// One step of dt seconds (> 0): evaluate every aerodynamic primitive at its centre of force
   /// with the relative wind V_wind(p, t) - (v + omega x (p - com)), hand the (stabilised) forces
   /// to the backend at their world points, then advance the engine by exactly one step.
+  ///
+  /// Every force and every state read back is checked for NaN and infinity (one finite check per
+  /// force and per body). A non-finite force throws NumericalFaultError before the engine is
+  /// stepped (an engine never receives a non-finite number); a non-finite state read back after
+  /// the engine step throws it too. Either way time(), stepCount() and states() stay at the last
+  /// finite step, lastAeroForces() and lastAeroSamples() are emptied, and every later call of
+  /// step() throws std::logic_error: the engine's world may hold the bad numbers.
   void step(double dt);
+
+  /// The fault that stopped this simulation, or null while it runs.
+  const NumericalFault* fault() const { return fault_ ? &*fault_ : nullptr; }
 
   /// Simulated time (s) since the start.
   double time() const { return time_; }
@@ -66,11 +78,15 @@ class Simulation {
   AeroModel aero_;
   std::vector<AeroSample> samples_;
   std::vector<BodyState> states_;
+  std::vector<BodyState> next_;  ///< States read back after the engine step, checked, then kept.
   std::vector<AppliedForce> forces_;
+  std::optional<NumericalFault> fault_;
   double time_ = 0.0;
   double timeCarry_ = 0.0;  ///< Kahan compensation of time_ (s).
   std::uint64_t steps_ = 0;
   SimulationTiming timing_;
+
+  [[noreturn]] void stop(NumericalFault fault);
 };
 
 }  // namespace gale

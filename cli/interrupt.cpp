@@ -1,0 +1,45 @@
+#include "interrupt.h"
+
+#include <csignal>
+
+namespace gale::cli {
+
+namespace {
+
+volatile std::sig_atomic_t gSignal = 0;
+
+struct sigaction gPreviousInt;
+struct sigaction gPreviousTerm;
+
+extern "C" void recordSignal(int signal) { gSignal = signal; }
+
+}  // namespace
+
+InterruptGuard::InterruptGuard() {
+  gSignal = 0;
+  struct sigaction action = {};
+  action.sa_handler = recordSignal;
+  sigemptyset(&action.sa_mask);
+  // Restart interrupted system calls: a write to the CSV in progress completes normally and the
+  // loop sees the flag at the end of the sample.
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, &gPreviousInt);
+  sigaction(SIGTERM, &action, &gPreviousTerm);
+}
+
+InterruptGuard::~InterruptGuard() {
+  sigaction(SIGINT, &gPreviousInt, nullptr);
+  sigaction(SIGTERM, &gPreviousTerm, nullptr);
+}
+
+int interruptSignal() { return gSignal; }
+
+int interruptedExitStatus() { return 128 + gSignal; }
+
+std::string signalName(int signal) {
+  if (signal == SIGINT) return "SIGINT";
+  if (signal == SIGTERM) return "SIGTERM";
+  return "signal " + std::to_string(signal);
+}
+
+}  // namespace gale::cli
