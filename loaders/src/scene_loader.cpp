@@ -4,11 +4,13 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 
@@ -96,11 +98,24 @@ std::size_t editDistance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
+// Suggestions compare words of at most this many characters. Each comparison costs the product
+// of the two lengths, taken from a budget of one load: bad references among a million body names
+// must not cost a million comparisons each. Past the budget, messages come without suggestions.
+constexpr std::size_t kMaxSuggestionLength = 64;
+constexpr std::size_t kSuggestionBudget = 20'000'000;
+
 // " (did you mean 'X'?)" for the closest candidate within a small distance, else "".
-std::string suggestion(std::string_view word, const std::vector<std::string_view>& candidates) {
+std::string suggestion(std::string_view word, const std::vector<std::string_view>& candidates,
+                       std::size_t& budget) {
+  if (word.size() > kMaxSuggestionLength) return {};
   std::string_view best;
   std::size_t bestDistance = std::max<std::size_t>(2, word.size() / 3) + 1;
   for (std::string_view c : candidates) {
+    const std::size_t lengthGap = c.size() > word.size() ? c.size() - word.size() : word.size() - c.size();
+    if (c.size() > kMaxSuggestionLength || lengthGap >= bestDistance) continue;
+    const std::size_t cost = (word.size() + 1) * (c.size() + 1);
+    if (cost > budget) return {};
+    budget -= cost;
     const std::size_t d = editDistance(word, c);
     if (d < bestDistance) {
       bestDistance = d;
@@ -108,6 +123,69 @@ std::string suggestion(std::string_view word, const std::vector<std::string_view
     }
   }
   return best.empty() ? std::string() : " (did you mean '" + std::string(best) + "'?)";
+}
+
+// A token as quoted in a message: long ones are cut (they are up to kMaxSceneTokenLength long).
+std::string shown(std::string_view s) {
+  constexpr std::size_t kShown = 60;
+  if (s.size() <= kShown) return std::string(s);
+  return std::string(s.substr(0, kShown)) + "... (" + std::to_string(s.size()) + " characters)";
+}
+
+std::string hexByte(unsigned char c) {
+  const char* digits = "0123456789abcdef";
+  return std::string("0x") + digits[c >> 4] + digits[c & 15];
+}
+
+// `v` scaled to unit length, or `v` itself when its length is 1 to rounding: normalising again
+// would move it by an ulp, and a scene written out and read back would not be the same.
+template <typename T>
+T unitLength(const T& v) {
+  const double n = v.norm();
+  return std::abs(n - 1.0) <= 4.0 * std::numeric_limits<double>::epsilon() ? v : v.normalized();
+}
+
+// Each limit at most its default (see SceneLimits); the error limit at least 1.
+SceneLimits clamped(const SceneLimits& l) {
+  const SceneLimits d;
+  return {std::min(l.bytes, d.bytes),   std::min(l.tokenLength, d.tokenLength),
+          std::min(l.nameLength, d.nameLength), std::min(l.bodies, d.bodies),
+          std::min(l.joints, d.joints), std::min(l.gusts, d.gusts),
+          std::clamp<std::size_t>(l.errors, 1, d.errors)};
+}
+
+std::string sizeProblem(const std::string& size, std::size_t limit) {
+  return "the scene is " + size + " bytes, more than the limit of " + std::to_string(limit) +
+         " bytes" + (limit % (1 << 20) == 0 ? " (" + std::to_string(limit >> 20) + " MiB)" : "");
+}
+
+enum class NumberStatus { Ok, NotANumber, TooLarge, TooSmall, NotFinite };
+
+// Reads a whole decimal number into x.
+NumberStatus readNumber(std::string_view s, double& x) {
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  if (s.empty() || ptr != s.data() + s.size()) return NumberStatus::NotANumber;
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars reports both overflow and underflow to zero; a negative exponent means the latter.
+    const std::size_t e = s.find_first_of("eE");
+    return e != std::string_view::npos && e + 1 < s.size() && s[e + 1] == '-' ? NumberStatus::TooSmall
+                                                                               : NumberStatus::TooLarge;
+  }
+  if (ec != std::errc()) return NumberStatus::NotANumber;
+  if (!std::isfinite(x)) return NumberStatus::NotFinite;
+  return NumberStatus::Ok;
+}
+
+// The message for a number that did not read, quoted as `q`.
+std::string numberProblem(NumberStatus status, const std::string& q) {
+  switch (status) {
+    case NumberStatus::TooLarge:
+      return "'" + q + "' is too large for a double-precision number (about 1.8e308 at most)";
+    case NumberStatus::TooSmall:
+      return "'" + q + "' is too small for a double-precision number (below about 4.9e-324); write 0";
+    default:
+      return "'" + q + "' is not a number";
+  }
 }
 
 // ---- lexical layer --------------------------------------------------------------------------
@@ -132,23 +210,38 @@ struct Block {
 
 class Parser {
  public:
-  Parser(std::string_view text, std::string source) : text_(text), source_(std::move(source)) {}
+  Parser(std::string_view text, std::string source, const SceneLimits& limits)
+      : text_(text), source_(std::move(source)), limits_(clamped(limits)) {}
 
   LoadedScene run() {
     splitBlocks();
-    buildScene();  // also after errors, to report every problem at once
+    current_ = nullptr;
+    if (!stopped_) buildScene();  // also after errors, to report every problem at once
     if (!errors_.empty()) {
       std::stable_sort(errors_.begin(), errors_.end(),
                        [](const SceneDiagnostic& a, const SceneDiagnostic& b) { return a.line < b.line; });
+      if (droppedErrors_ > 0)
+        errors_.push_back({source_, 0, "more than " + std::to_string(limits_.errors) +
+                                           " errors; only the first " +
+                                           std::to_string(limits_.errors) + " are listed"});
       throw SceneError(errors_);
     }
+    if (droppedWarnings_ > 0)
+      warnings_.push_back({source_, 0, std::to_string(droppedWarnings_) + " more warnings not listed"});
     return {std::move(scene_), std::move(warnings_)};
   }
 
  private:
   // -- diagnostics --
-  void error(int line, std::string text) { errors_.push_back({source_, line, std::move(text)}); }
-  void warning(int line, std::string text) { warnings_.push_back({source_, line, std::move(text)}); }
+  // At most limits_.errors errors (and as many warnings) are kept; the rest are counted.
+  void error(int line, std::string text) {
+    if (errors_.size() >= limits_.errors) ++droppedErrors_;
+    else errors_.push_back({source_, line, std::move(text)});
+  }
+  void warning(int line, std::string text) {
+    if (warnings_.size() >= limits_.errors) ++droppedWarnings_;
+    else warnings_.push_back({source_, line, std::move(text)});
+  }
 
   static std::string where(const Block& b, std::string_view key) {
     return std::string(b.schema->name) + " " + std::string(key);
@@ -156,15 +249,51 @@ class Parser {
 
   // -- pass 1: blocks and key/value lines --
   void splitBlocks() {
+    if (text_.size() > limits_.bytes) {
+      error(0, sizeProblem(std::to_string(text_.size()), limits_.bytes));
+      stopped_ = true;
+      return;
+    }
     std::vector<std::string_view> blockNames;
     for (const BlockSchema& s : schemas()) blockNames.push_back(s.name);
+    std::size_t bodyBlocks = 0, jointBlocks = 0, gustBlocks = 0;
+    // A limit on blocks: the line that passes it ends pass 1, and the scene is not built.
+    const auto overLimit = [&](std::size_t& counter, std::size_t limit, int lineNo, const char* what) {
+      if (++counter <= limit) return false;
+      error(lineNo, std::string("too many ") + what + " (the limit is " + std::to_string(limit) +
+                        " in a scene)");
+      stopped_ = true;
+      return true;
+    };
+    const std::size_t maxToken = limits_.tokenLength;
+    const auto tooLong = [maxToken](std::string_view token) { return token.size() > maxToken; };
+    const auto lengthProblem = [maxToken](const std::string& what, std::string_view token) {
+      return what + " is " + std::to_string(token.size()) + " characters long, more than the limit of " +
+             std::to_string(maxToken);
+    };
     int lineNo = 0;
-    std::size_t pos = 0;
+    std::size_t pos = text_.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0;  // a UTF-8 byte order mark
     while (pos <= text_.size()) {
+      if (droppedErrors_ > 0) {  // too many errors: the rest of the file is not looked at
+        stopped_ = true;
+        break;
+      }
       const std::size_t end = std::min(text_.find('\n', pos), text_.size());
       std::string_view line = text_.substr(pos, end - pos);
       pos = end + 1;
       ++lineNo;
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF line ends
+      const auto control = std::find_if(line.begin(), line.end(), [](char c) {
+        const auto u = static_cast<unsigned char>(c);
+        return (u < 0x20 && c != '\t') || u == 0x7f;
+      });
+      if (control != line.end()) {
+        const auto u = static_cast<unsigned char>(*control);
+        error(lineNo, "control character " + hexByte(u) +
+                          (u == '\r' ? " (carriage return)" : u == 0 ? " (NUL)" : "") + " at column " +
+                          std::to_string(control - line.begin() + 1) + ": a scene file is text");
+        continue;  // the line is dropped; the block goes on
+      }
       if (const std::size_t hash = line.find('#'); hash != std::string_view::npos)
         line = line.substr(0, hash);
       line = trim(line);
@@ -175,11 +304,32 @@ class Parser {
         for (const BlockSchema& s : schemas())
           if (s.name == line) schema = &s;
         if (!schema) {
-          error(lineNo, "unknown block '" + std::string(line) + "'" +
-                            suggestion(line, blockNames));
+          error(lineNo, tooLong(line) ? lengthProblem("the block name", line)
+                                      : "unknown block '" + shown(line) + "'" +
+                                            suggestion(line, blockNames, suggestionBudget_));
           current_ = nullptr;
           skipping_ = true;
           continue;
+        }
+        switch (schema->kind) {
+          case BlockKind::Box:
+          case BlockKind::Sphere:
+          case BlockKind::Cylinder:
+            ++explicitBodies_;
+            [[fallthrough]];
+          case BlockKind::Emitter:  // at least one body
+            if (overLimit(bodyBlocks, limits_.bodies, lineNo, "bodies")) return;
+            break;
+          case BlockKind::BallAndSocketJoint:
+          case BlockKind::HingeJoint:
+          case BlockKind::FixedJoint:
+            if (overLimit(jointBlocks, limits_.joints, lineNo, "joints")) return;
+            break;
+          case BlockKind::Gust:
+            if (overLimit(gustBlocks, limits_.gusts, lineNo, "Gust blocks")) return;
+            break;
+          default:
+            break;
         }
         blocks_.push_back({schema, lineNo, {}});
         current_ = &blocks_.back();
@@ -189,18 +339,26 @@ class Parser {
       const std::string_view key = trim(line.substr(0, colon));
       const std::string_view value = trim(line.substr(colon + 1));
       if (skipping_) continue;  // keys of an unknown block: already reported
+      if (tooLong(key)) {
+        error(lineNo, lengthProblem("the key", key));
+        continue;
+      }
       if (!current_) {
-        error(lineNo, "key '" + std::string(key) + "' before any block");
+        error(lineNo, "key '" + shown(key) + "' before any block");
         continue;
       }
       const auto& keys = current_->schema->keys;
       if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-        error(lineNo, std::string(current_->schema->name) + ": unknown key '" + std::string(key) +
-                          "'" + suggestion(key, keys));
+        error(lineNo, std::string(current_->schema->name) + ": unknown key '" + shown(key) +
+                          "'" + suggestion(key, keys, suggestionBudget_));
         continue;
       }
       if (value.empty()) {
         error(lineNo, where(*current_, key) + ": missing value");
+        continue;
+      }
+      if (tooLong(value)) {
+        error(lineNo, where(*current_, key) + ": " + lengthProblem("the value", value));
         continue;
       }
       if (auto it = current_->entries.find(key); it != current_->entries.end()) {
@@ -216,15 +374,14 @@ class Parser {
 
   // -- value parsers; each reports its own error and returns empty on failure --
   std::optional<double> number(const Block& b, std::string_view key, const Entry& e) {
-    const std::string& s = e.value;
     double x = 0.0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-    if (ec != std::errc() || ptr != s.data() + s.size()) {
-      error(e.line, where(b, key) + ": '" + s + "' is not a number");
+    const NumberStatus status = readNumber(e.value, x);
+    if (status == NumberStatus::NotFinite) {
+      error(e.line, where(b, key) + ": value must be finite, got '" + shown(e.value) + "'");
       return std::nullopt;
     }
-    if (!std::isfinite(x)) {
-      error(e.line, where(b, key) + ": value must be finite, got '" + s + "'");
+    if (status != NumberStatus::Ok) {
+      error(e.line, where(b, key) + ": " + numberProblem(status, shown(e.value)));
       return std::nullopt;
     }
     return x;
@@ -235,7 +392,7 @@ class Parser {
     std::string_view s = trim(e.value);
     const char* shape = N == 3 ? "(x, y, z)" : "(w, x, y, z)";
     if (s.size() < 2 || s.front() != '(' || s.back() != ')') {
-      error(e.line, where(b, key) + ": expected " + shape + ", got '" + e.value + "'");
+      error(e.line, where(b, key) + ": expected " + shape + ", got '" + shown(e.value) + "'");
       return std::nullopt;
     }
     s = s.substr(1, s.size() - 2);
@@ -248,14 +405,14 @@ class Parser {
         count = N + 1;
         break;
       }
-      const auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), out[count]);
-      if (item.empty() || ec != std::errc() || ptr != item.data() + item.size()) {
-        error(e.line, where(b, key) + ": '" + std::string(item) + "' is not a number in " +
-                          e.value);
+      const NumberStatus status = readNumber(item, out[count]);
+      if (status == NumberStatus::NotFinite) {
+        error(e.line, where(b, key) + ": components must be finite, got '" + shown(e.value) + "'");
         return std::nullopt;
       }
-      if (!std::isfinite(out[count])) {
-        error(e.line, where(b, key) + ": components must be finite, got '" + e.value + "'");
+      if (status != NumberStatus::Ok) {
+        error(e.line, where(b, key) + ": " + numberProblem(status, shown(item)) + " in " +
+                          shown(e.value));
         return std::nullopt;
       }
       ++count;
@@ -264,7 +421,7 @@ class Parser {
     }
     if (count != N) {
       error(e.line, where(b, key) + ": expected " + std::to_string(N) + " components " + shape +
-                        ", got '" + e.value + "'");
+                        ", got '" + shown(e.value) + "'");
       return std::nullopt;
     }
     return out;
@@ -281,7 +438,7 @@ class Parser {
     std::transform(v.begin(), v.end(), v.begin(), [](unsigned char c) { return std::tolower(c); });
     if (v == "true" || v == "yes" || v == "on" || v == "1") return true;
     if (v == "false" || v == "no" || v == "off" || v == "0") return false;
-    error(e.line, where(b, key) + ": expected true or false, got '" + e.value + "'");
+    error(e.line, where(b, key) + ": expected true or false, got '" + shown(e.value) + "'");
     return std::nullopt;
   }
 
@@ -325,7 +482,7 @@ class Parser {
     }
     const auto x = number(b, key, *e);
     if (x && !(*x > 0.0)) {
-      error(e->line, where(b, key) + ": must be > 0, got " + e->value);
+      error(e->line, where(b, key) + ": must be > 0, got " + shown(e->value));
       return std::nullopt;
     }
     return x;
@@ -394,8 +551,8 @@ class Parser {
     std::string list;
     for (std::size_t i = 0; i < options.size(); ++i)
       list += (i == 0 ? "" : i + 1 == options.size() ? " or " : ", ") + std::string(options[i]);
-    error(e->line, where(b, key) + ": expected " + list + ", got '" + e->value + "'" +
-                       suggestion(e->value, options));
+    error(e->line, where(b, key) + ": expected " + list + ", got '" + shown(e->value) + "'" +
+                       suggestion(e->value, options, suggestionBudget_));
     return std::nullopt;
   }
 
@@ -412,7 +569,7 @@ class Parser {
     if (!e) return std::nullopt;
     const auto x = number(b, key, *e);
     if (x && *x < 0.0) {
-      error(e->line, where(b, key) + ": must be >= 0, got " + e->value);
+      error(e->line, where(b, key) + ": must be >= 0, got " + shown(e->value));
       return std::nullopt;
     }
     return x;
@@ -455,7 +612,7 @@ class Parser {
       if (auto r = nonNegative(b, "GroundRestitution")) {
         if (*r > 1.0)
           error(entry(b, "GroundRestitution")->line, "World GroundRestitution: must be in [0, 1], got " +
-                                                         entry(b, "GroundRestitution")->value);
+                                                         shown(entry(b, "GroundRestitution")->value));
         g.restitution = *r;
       }
       w.ground = g;
@@ -507,12 +664,24 @@ class Parser {
     scene_.world.wind.gusts.push_back(g);
   }
 
+  // Records the name of the body about to be appended to scene_.bodies.
   void registerName(std::string_view type, const std::string& name, int line) {
-    if (auto it = bodyLines_.find(name); it != bodyLines_.end())
+    if (auto it = bodyNames_.find(name); it != bodyNames_.end())
       error(line, std::string(type) + " Name: duplicate body name '" + name + "' (first on line " +
-                      std::to_string(it->second) + ")");
+                      std::to_string(it->second.line) + ")");
     else
-      bodyLines_.emplace(name, line);
+      bodyNames_.emplace(name, NamedBody{line, scene_.bodies.size()});
+  }
+
+  // A name (of a body or joint) within the name length limit, less `reserved` characters that will
+  // be appended to it; reports it otherwise.
+  bool nameFits(const Block& b, const Entry& e, std::size_t reserved = 0) {
+    if (e.value.size() + reserved <= limits_.nameLength) return true;
+    error(e.line, where(b, "Name") + ": '" + shown(e.value) + "' is longer than the limit of " +
+                      std::to_string(limits_.nameLength > reserved ? limits_.nameLength - reserved : 0) +
+                      " characters" +
+                      (reserved ? " (the copies' names add '_' and up to 6 digits to it)" : ""));
+    return false;
   }
 
   // A body of shape `shapeKind` from the keys of block `b` (a body block or an Emitter);
@@ -527,6 +696,7 @@ class Parser {
       error(b.line, std::string(b.schema->name) + ": missing required key 'Name'");
       return std::nullopt;
     }
+    if (!nameFits(b, *name)) return std::nullopt;
     body.name = name->value;
 
     // Shape, placed in the reference frame by the 3ds max pivot conventions.
@@ -580,7 +750,17 @@ class Parser {
     } else if (mass) {
       if (auto m = positive(b, "Mass")) body.mass = *m;
     }
-    if (shapeOk) body.inertia = shapeCentroidalInertia(shape, body.mass);
+    if (shapeOk) {
+      body.inertia = shapeCentroidalInertia(shape, body.mass);
+      // Each number is finite, but the products of extreme ones may not be: a body the backends
+      // could not integrate. Static bodies keep the default mass, so their inertia is checked too.
+      const bool massOk = std::isfinite(body.mass) && body.mass > 0.0;
+      const bool inertiaOk = body.inertia.allFinite() && body.inertia.diagonal().minCoeff() > 0.0;
+      if (!massOk || !inertiaOk)
+        error(b.line, std::string(type) + ": the " + (massOk ? "inertia" : "mass") + " from these sizes" +
+                          (density ? " and Density" : mass ? " and Mass" : "") +
+                          " is not a finite number > 0 (too large or too small)");
+    }
 
     if (auto p = getVec3(b, "Position")) body.position = *p;
     if (const Entry* e = entry(b, "Rotation")) {
@@ -589,11 +769,13 @@ class Parser {
         const double norm = rot.norm();
         if (!(norm > 1e-12)) {
           error(e->line, std::string(type) + " Rotation: zero quaternion has no rotation");
+        } else if (!std::isfinite(norm)) {
+          error(e->line, std::string(type) + " Rotation: components too large to normalise");
         } else {
           if (std::abs(norm - 1.0) > 1e-3)
             warning(e->line, std::string(type) + " Rotation: length " + std::to_string(norm) +
                                  " is far from 1; normalised");
-          body.orientation = rot.normalized();
+          body.orientation = unitLength(rot);
         }
       }
     }
@@ -680,10 +862,18 @@ class Parser {
       error(b.line, "Camera: Eye and Target must differ");
       return;
     }
+    if (!std::isfinite((*e - *t).norm())) {
+      error(b.line, "Camera: Eye and Target are too far apart");
+      return;
+    }
     camera.eye = *e;
     camera.target = *t;
     scene_.camera = camera;
   }
+
+  // The longest suffix an Emitter adds to its Name: '_' and the index of the last copy.
+  static constexpr std::size_t kEmitterSuffixLength = 1 + std::char_traits<char>::length("999999");
+  static_assert(kMaxSceneBodies <= 1'000'000, "copy indices have at most 6 digits");
 
   // Emitter: `Count` copies of one body on a grid or at seeded random positions, named
   // Name_0, Name_1, ...; Position is the grid's first point or the random box's lowest corner.
@@ -706,7 +896,8 @@ class Parser {
     requireContext(b, {"GridSize", "Spacing"}, grid, "'Pattern: Grid'");
     requireContext(b, {"Extent", "Seed", "RandomRotation"}, !grid, "'Pattern: Random'");
 
-    constexpr double kMaxCount = 1e6;
+    const auto maxBodies = static_cast<double>(limits_.bodies);
+    const std::string maxCount = std::to_string(limits_.bodies);
     std::size_t count = 0;
     std::array<long, 3> cells{1, 1, 1};
     if (grid) {
@@ -718,22 +909,29 @@ class Parser {
       const auto g = vec3(b, "GridSize", *e);
       if (!g) return;
       for (int i = 0; i < 3; ++i) {
-        if ((*g)[i] < 1.0 || (*g)[i] != std::floor((*g)[i]) || (*g)[i] > kMaxCount) {
+        if ((*g)[i] < 1.0 || (*g)[i] != std::floor((*g)[i])) {
           error(e->line, "Emitter GridSize: components must be whole numbers >= 1");
+          return;
+        }
+        if ((*g)[i] > maxBodies) {  // and so within a long
+          error(e->line, "Emitter GridSize: " + shown(e->value) + " is more than the limit of " +
+                             maxCount + " bodies in a scene");
           return;
         }
         cells[i] = static_cast<long>((*g)[i]);
       }
       const double total = double(cells[0]) * double(cells[1]) * double(cells[2]);
-      if (total > kMaxCount) {
-        error(e->line, "Emitter GridSize: at most 1000000 bodies");
+      if (total > maxBodies) {
+        error(e->line, "Emitter GridSize: " + std::to_string(cells[0]) + " x " +
+                           std::to_string(cells[1]) + " x " + std::to_string(cells[2]) +
+                           " bodies, more than the limit of " + maxCount + " bodies in a scene");
         return;
       }
       count = static_cast<std::size_t>(total);
       if (const Entry* c = entry(b, "Count")) {
         const auto n = number(b, "Count", *c);
         if (n && *n != total)
-          error(c->line, "Emitter Count: " + c->value + " does not match GridSize (" +
+          error(c->line, "Emitter Count: " + shown(c->value) + " does not match GridSize (" +
                              std::to_string(count) + " bodies)");
       }
     } else {
@@ -744,8 +942,8 @@ class Parser {
       }
       const auto n = number(b, "Count", *c);
       if (!n) return;
-      if (*n < 1.0 || *n != std::floor(*n) || *n > kMaxCount) {
-        error(c->line, "Emitter Count: must be a whole number in [1, 1000000]");
+      if (*n < 1.0 || *n != std::floor(*n) || *n > maxBodies) {
+        error(c->line, "Emitter Count: must be a whole number in [1, " + maxCount + "]");
         return;
       }
       count = static_cast<std::size_t>(*n);
@@ -770,6 +968,19 @@ class Parser {
         seed = static_cast<std::uint64_t>(*x);
     }
     const bool randomRotation = getFlag(b, "RandomRotation").value_or(false);
+
+    // The whole scene's bodies, before a single copy is made.
+    const std::size_t others = explicitBodies_ + emittedBodies_;
+    if (others + count > limits_.bodies) {
+      const Entry* c = entry(b, grid ? "GridSize" : "Count");
+      error(c ? c->line : b.line,
+            "Emitter: " + std::to_string(count) + " bodies and the scene's other " +
+                std::to_string(others) + " are more than the limit of " + maxCount +
+                " bodies in a scene");
+      return;
+    }
+    emittedBodies_ += count;
+    if (const Entry* name = entry(b, "Name"); name && !nameFits(b, *name, kEmitterSuffixLength)) return;
 
     auto prototype = buildBody(b, kind, "Emitter");
     if (!prototype) return;
@@ -802,6 +1013,11 @@ class Parser {
           body.orientation = Quat(c * std::cos(u3), a * std::sin(u2), a * std::cos(u2), c * std::sin(u3));
         }
       }
+      if (!body.position.allFinite()) {
+        error(b.line, "Emitter: the position of " + body.name +
+                          " overflows (Position, Spacing or Extent too large)");
+        return;
+      }
       registerName("Emitter", body.name, nameLine);
       scene_.bodies.push_back(std::move(body));
     }
@@ -814,21 +1030,28 @@ class Parser {
     joint.type = b.schema->kind == BlockKind::HingeJoint   ? JointType::Hinge
                  : b.schema->kind == BlockKind::FixedJoint ? JointType::Fixed
                                                            : JointType::BallAndSocket;
-    if (const Entry* e = entry(b, "Name")) joint.name = e->value;
+    if (const Entry* e = entry(b, "Name"); e && nameFits(b, *e)) joint.name = e->value;
     const auto bodyRef = [&](std::string_view key, bool required) -> std::optional<std::size_t> {
       const Entry* e = entry(b, key);
       if (!e) {
         if (required) error(b.line, type + ": missing required key '" + std::string(key) + "'");
         return std::nullopt;
       }
-      const auto index = scene_.findBody(e->value);
-      if (!index) {
-        std::vector<std::string_view> names;
-        for (const BodySpec& body : scene_.bodies) names.push_back(body.name);
-        error(e->line, type + " " + std::string(key) + ": no body named '" + e->value + "'" +
-                           suggestion(e->value, names));
+      // bodyNames_, not Scene::findBody: a linear search per joint is quadratic in big scenes.
+      const auto it = bodyNames_.find(e->value);
+      if (it == bodyNames_.end()) {
+        // Joints come after all bodies: the list of names is made once, and only while errors
+        // are still being listed.
+        std::string hint;
+        if (errors_.size() < limits_.errors) {
+          if (bodyNameList_.empty())
+            for (const BodySpec& body : scene_.bodies) bodyNameList_.push_back(body.name);
+          hint = suggestion(e->value, bodyNameList_, suggestionBudget_);
+        }
+        error(e->line, type + " " + std::string(key) + ": no body named '" + shown(e->value) + "'" + hint);
+        return std::nullopt;
       }
-      return index;
+      return it->second.index;
     };
     const auto body1 = bodyRef("RigidBody1", true);
     const auto body2 = bodyRef("RigidBody2", false);
@@ -847,8 +1070,11 @@ class Parser {
       if (a && !(a->norm() > 1e-12)) {
         error(axis->line, type + " WorldAxis: must not be zero");
         ok = false;
+      } else if (a && !std::isfinite(a->norm())) {
+        error(axis->line, type + " WorldAxis: components too large to normalise");
+        ok = false;
       } else if (a) {
-        joint.axis = a->normalized();
+        joint.axis = unitLength(*a);
       }
       ok = ok && a;
       const auto lower = getNumber(b, "LowerLimit"), upper = getNumber(b, "UpperLimit");
@@ -885,11 +1111,23 @@ class Parser {
 
   std::string_view text_;
   std::string source_;
+  SceneLimits limits_;
   std::vector<Block> blocks_;
   Block* current_ = nullptr;
   bool skipping_ = false;
+  bool stopped_ = false;             // pass 1 gave up (a limit): pass 2 does not run
+  std::size_t droppedErrors_ = 0;    // errors past limits_.errors
+  std::size_t droppedWarnings_ = 0;  // warnings past limits_.errors
+  std::size_t explicitBodies_ = 0;   // Box, Sphere and Cylinder blocks
+  std::size_t emittedBodies_ = 0;    // bodies made by the Emitter blocks built so far
   Scene scene_;
-  std::map<std::string, int, std::less<>> bodyLines_;
+  struct NamedBody {
+    int line;           // of the Name key
+    std::size_t index;  // into scene_.bodies
+  };
+  std::map<std::string, NamedBody, std::less<>> bodyNames_;
+  std::vector<std::string_view> bodyNameList_;  // of scene_.bodies, for suggestions
+  std::size_t suggestionBudget_ = kSuggestionBudget;
   std::vector<SceneDiagnostic> errors_;
   std::vector<SceneDiagnostic> warnings_;
 };
@@ -899,17 +1137,35 @@ class Parser {
 SceneError::SceneError(std::vector<SceneDiagnostic> errors)
     : std::runtime_error(joinDiagnostics(errors)), errors_(std::move(errors)) {}
 
-LoadedScene parseScene(std::string_view text, const std::string& sourceName) {
-  return Parser(text, sourceName).run();
+LoadedScene parseScene(std::string_view text, const std::string& sourceName,
+                       const SceneLimits& limits) {
+  return Parser(text, sourceName, limits).run();
 }
 
-LoadedScene loadSceneFile(const std::string& path) {
+LoadedScene loadSceneFile(const std::string& path, const SceneLimits& limits) {
+  const std::size_t maxBytes = clamped(limits).bytes;
+  const auto tooLarge = [&path, maxBytes](const std::string& size) {
+    return SceneError({{path, 0, sizeProblem(size, maxBytes)}});
+  };
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > maxBytes) throw tooLarge(std::to_string(size));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError({{path, 0, "cannot open the scene file"}});
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // Read no more than one chunk past the limit, whatever the file is (a pipe has no size).
+  std::string text;
+  std::array<char, 1 << 16> chunk;
+  while (text.size() <= maxBytes) {
+    in.read(chunk.data(), chunk.size());
+    const std::streamsize n = in.gcount();
+    if (n <= 0) break;
+    text.append(chunk.data(), static_cast<std::size_t>(n));
+  }
   if (in.bad()) throw SceneError({{path, 0, "cannot read the scene file"}});
-  return parseScene(buffer.str(), path);
+  if (text.size() > maxBytes) throw tooLarge("over " + std::to_string(maxBytes));
+  return parseScene(text, path, limits);
 }
 
 std::vector<SceneKeyInfo> acceptedSceneKeys() {
