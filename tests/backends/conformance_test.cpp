@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cases.h"
 #include "gale/core/simulation.h"
 #include "registry.h"
 
@@ -280,6 +281,41 @@ TEST_P(Conformance, PaperSquareFallsStablyAtGameTimeStep) {
   }
   EXPECT_LT(fastest, 1.05 * vt);  // no overshoot beyond the terminal speed
   EXPECT_NEAR(-sim.states()[0].linearVelocity.z(), vt, 1e-3 * vt);
+}
+
+// --- Pendulum and free rotation (tests/validation/cases.cpp: the same numbers the report prints)
+
+void expectChecks(const validation::Outcome& o, const std::string& backend) {
+  ASSERT_FALSE(o.checks.empty());
+  for (const validation::Check& c : o.checks)
+    EXPECT_TRUE(c.passed()) << backend << ", " << c.quantity << ": expected " << c.expected
+                            << ", got " << c.measured << " (error " << c.error()
+                            << ", tolerance " << c.tolerance << ")";
+}
+
+TEST_P(Conformance, SmallPendulumOnABallJointKeepsItsPeriod) {
+  // A body hung from the world by a ball joint, released at theta0 = 0.05 rad, swings for
+  // 10.5 s at dt = 1 ms (about five periods): a 2 cm sphere 1 m below the pivot and a uniform
+  // 1 m rod hung from one end. Reference: T = 2 pi sqrt(I_pivot / (m g d)) with the
+  // finite-amplitude factor 1 + theta0^2 / 16 + 11 theta0^4 / 3072, I_pivot by the parallel-axis
+  // theorem. Tolerance 2e-5 T: semi-implicit Euler's period shift (omega dt)^2 / 24 is 4e-7 at
+  // this step, the rest is room for the joint's position correction.
+  const validation::Outcome o = validation::findCase("pendulum").run(GetParam());
+  ASSERT_EQ(o.checks.size(), 2u);
+  expectChecks(o, GetParam());
+}
+
+TEST_P(Conformance, FreeAsymmetricBodyConservesAngularMomentum) {
+  // No gravity, no aerodynamics: a 3 kg box with principal moments 0.03, 0.05, 0.07 kg m^2 on
+  // turned axes (a full inertia tensor), an off-centre COM, spinning at (2, 4, 1) rad/s, not
+  // about a principal axis, so it tumbles. L = R I R^T omega (world) and E = omega . L / 2 are
+  // constants of the motion. Both engines step the rotation to first order with an implicit
+  // gyroscopic term, which loses energy (never gains it): the drift halves when dt halves; at
+  // dt = 0.5 ms over 10 s, |L - L0| < 1 % |L0| and E > 0.98 E0 (measured on both: 0.42 % and
+  // 1.1 %); at dt = 1/60 s regression bounds of 15 % and 30 % (measured: ODE 4 % and 10 %,
+  // Bullet 10 % and 25 %).
+  const validation::Outcome o = validation::findCase("angular_momentum").run(GetParam());
+  expectChecks(o, GetParam());
 }
 
 // --- Hinge and fixed joints, inertia, static bodies ------------------------------------------
@@ -645,9 +681,11 @@ TEST_P(Conformance, StaticBodyNeverMovesWhenHitAndPushed) {
   const BodyId id = backend->createBody(door);
   backend->createHingeJoint(ib, id, Vec3(0.0, 1.2, 1.0), Vec3::UnitX(), std::nullopt);
   const BodyState s0 = backend->state(ib);
+  double lowestDoor = door.position.z();  // m
   for (int i = 0; i < 240; ++i) {
     backend->addForceAtPoint(ib, Vec3(1000, -500, 200), Vec3(0.5, 0.5, 1.5));
     backend->step(1.0 / 240.0);
+    lowestDoor = std::min(lowestDoor, backend->state(id).com.z());
     const BodyState s = backend->state(ib);
     ASSERT_EQ(s.position, s0.position) << "step " << i;
     ASSERT_EQ(s.orientation.coeffs(), s0.orientation.coeffs()) << "step " << i;
@@ -656,10 +694,41 @@ TEST_P(Conformance, StaticBodyNeverMovesWhenHitAndPushed) {
     ASSERT_EQ(s.angularVelocity, Vec3::Zero()) << "step " << i;
   }
   EXPECT_LT((s0.position - block.position).norm(), 1e-12);
-  // The ball hit the block (it lost its speed along x) and the door swung down on its hinge.
+  // The ball hit the block (it lost its speed along x) and the door swung down on its hinge
+  // (through the block: jointed bodies do not collide).
   EXPECT_LT(backend->state(iball).linearVelocity.x(), 1.0);
   EXPECT_LT(backend->state(iball).com.x(), -0.6);
-  EXPECT_LT(backend->state(id).com.z(), 0.8);
+  EXPECT_LT(lowestDoor, 0.6);
+}
+
+TEST_P(Conformance, BodiesJointedToAStaticBodyDoNotCollideWithIt) {
+  // Jointed bodies do not collide (docs/scene-format.md), also when one side is static. Three
+  // 0.2 m balls, apart from each other, hang at rest 0.5 m below their pivots, each overlapping
+  // a static post by 5 cm.
+  // The first hangs from the post by a ball joint, the second by a hinge (axis y): without
+  // contacts between them they stay where they hang; with them the overlap would shove them out
+  // and they would swing. The third hangs from the world, not the post, and is pushed out and
+  // swings: contacts with the post are otherwise still there.
+  auto backend = make();
+  backend->setGravity(Vec3(0, 0, -kG));
+  BodyDesc post = boxAt(Vec3(0.2, 0.2, 2.5), 1.0, Vec3(0, 0, 1.25), Quat::Identity());
+  post.isStatic = true;
+  const BodyId ipost = backend->createBody(post);
+  const Vec3 drop(0, 0, 0.5);  // pivot above the ball's centre (m)
+  const Vec3 ballAt(0.25, 0.0, 1.5), hingedAt(-0.25, 0.0, 1.5), looseAt(0.0, 0.25, 0.9);
+  const BodyId ball = backend->createBody(sphereDesc(0.2, 1.0, ballAt));
+  backend->createBallJoint(ball, ipost, ballAt + drop);
+  const BodyId hinged = backend->createBody(sphereDesc(0.2, 1.0, hingedAt));
+  backend->createHingeJoint(ipost, hinged, hingedAt + drop, Vec3::UnitY(), std::nullopt);
+  const BodyId loose = backend->createBody(sphereDesc(0.2, 1.0, looseAt));
+  backend->createBallJoint(loose, BodyId{}, looseAt + drop);
+  for (int i = 0; i < 60; ++i) backend->step(1.0 / 60.0);
+  EXPECT_LT((backend->state(ball).com - ballAt).norm(), 2e-3);
+  EXPECT_LT(backend->state(ball).linearVelocity.norm(), 0.02);
+  EXPECT_LT((backend->state(hinged).com - hingedAt).norm(), 2e-3);
+  EXPECT_LT(backend->state(hinged).linearVelocity.norm(), 0.02);
+  // The unjointed pair still collides: the loose ball was pushed away from the post.
+  EXPECT_GT(backend->state(loose).com.y(), looseAt.y() + 0.02);
 }
 
 TEST_P(Conformance, HingeAndFixedJointArgumentsAreValidated) {

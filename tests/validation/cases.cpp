@@ -1,0 +1,746 @@
+// The validation cases (see cases.h). Every reference here is computed without gale's aerodynamic
+// or engine code: closed-form solutions, literals evaluated by hand from the published formulas,
+// numerical integrations written out below, or published table values with their source.
+
+#include "cases.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gale/core/aero.h"
+#include "gale/core/fluid.h"
+#include "gale/core/simulation.h"
+#include "gale/loaders/scene_loader.h"
+#include "registry.h"
+
+namespace gale::validation {
+namespace {
+
+constexpr double kG = 9.81;  // m/s^2, gale's default gravity
+constexpr double kPi = std::numbers::pi;
+
+// The seed's drag law, written out again so the references do not call gale's own.
+double seedCd(double re) { return 24.0 / re + 6.0 / (1.0 + std::sqrt(re)) + 0.4; }
+
+Scene ballScene(double radius, double mass, const Fluid& fluid, std::optional<double> cd) {
+  Scene scene;
+  scene.world.fluid = fluid;
+  BodySpec b;
+  b.name = "ball";
+  b.shape.type = ShapeType::Sphere;
+  b.shape.radius = radius;
+  b.mass = mass;
+  b.inertia = Vec3::Constant(0.4 * mass * radius * radius).asDiagonal();
+  b.aero.kind = AeroKind::Sphere;
+  b.aero.dragCoefficient = cd;
+  scene.bodies.push_back(b);
+  return scene;
+}
+
+Curve curve(std::string label, bool reference = false) {
+  Curve c;
+  c.label = std::move(label);
+  c.reference = reference;
+  return c;
+}
+
+// ---- free fall -----------------------------------------------------------------------------
+
+Outcome freeFall(const std::string& backendName) {
+  // A 2 kg sphere dropped from rest at z = 100 m in vacuum, 100 steps of 0.01 s.
+  auto backend = createBackend(backendName);
+  backend->setGravity(Vec3(0, 0, -kG));
+  BodyDesc d;
+  d.shape.type = ShapeType::Sphere;
+  d.shape.radius = 0.1;
+  d.mass = 2.0;
+  d.inertia = Vec3::Constant(0.4 * 2.0 * 0.01).asDiagonal();
+  d.position = Vec3(0, 0, 100);
+  const BodyId id = backend->createBody(d);
+  const double dt = 0.01;
+  const int n = 100;
+  Outcome o;
+  Curve ref = curve("g t (exact)", true), run = curve(backendName);
+  for (int i = 1; i <= n; ++i) {
+    backend->step(dt);
+    ref.points.emplace_back(i * dt, kG * i * dt);
+    run.points.emplace_back(i * dt, -backend->state(id).linearVelocity.z());
+  }
+  o.curves = {ref, run};
+  const BodyState s = backend->state(id);
+  const double t = n * dt;
+  o.checks.push_back({"speed g t at t = 1 s (m/s)", kG * t, -s.linearVelocity.z(), 1e-9});
+  // Semi-implicit Euler runs ahead of the exact fall by g t dt / 2:
+  // z_n = z0 - g dt^2 n (n + 1) / 2.
+  o.checks.push_back({"drop g t^2 / 2 at t = 1 s (m)", 0.5 * kG * t * t, 100.0 - s.com.z(),
+                      0.5 * kG * t * dt + 1e-9});
+  return o;
+}
+
+// ---- quadratic-drag fall: tanh profile -----------------------------------------------------
+
+Outcome tanhProfile(const std::string& backendName) {
+  // r = 0.1 m, m = 0.3 kg, fixed C_D = 0.5 in sea-level air, dt = 1/600 s.
+  const double r = 0.1, m = 0.3, cd = 0.5;
+  const double vt = std::sqrt(2.0 * m * kG / (1.225 * kPi * r * r * cd));
+  Scene scene = ballScene(r, m, Fluid::air(), cd);
+  scene.bodies[0].position = Vec3(0, 0, 1000);
+  auto backend = createBackend(backendName);
+  Simulation sim(scene, *backend);
+  const double dt = 1.0 / 600.0;
+  Outcome o;
+  Curve ref = curve("v_t tanh(g t / v_t)", true), run = curve(backendName);
+  double worst = 0.0, at2 = 0.0;
+  for (int i = 1; i <= 6000; ++i) {
+    sim.step(dt);
+    const double v = -sim.states()[0].linearVelocity.z();
+    const double exact = vt * std::tanh(kG * sim.time() / vt);
+    worst = std::max(worst, std::abs(v - exact));
+    if (i == 1200) at2 = v;
+    if (i % 30 == 0) {
+      ref.points.emplace_back(sim.time(), exact);
+      run.points.emplace_back(sim.time(), v);
+    }
+  }
+  for (int i = 0; i < 6000; ++i) sim.step(dt);  // to 20 s: tanh(g t / v_t) = 1 - 2e-10
+  const double v20 = -sim.states()[0].linearVelocity.z();
+  // First-order stepping: the velocity error is O(dt) times the change of acceleration.
+  o.checks.push_back({"speed at t = 2 s (m/s)", vt * std::tanh(kG * 2.0 / vt), at2, 2e-3 * vt});
+  o.checks.push_back({"largest |v - v_t tanh(g t / v_t)|, 0-10 s (m/s)", 0.0, worst, 2e-3 * vt});
+  o.checks.push_back({"terminal speed v_t at t = 20 s (m/s)", vt, v20, 1e-6 * vt});
+  o.curves = {ref, run};
+  return o;
+}
+
+// ---- seed-law terminal speed ----------------------------------------------------------------
+
+Outcome seedTerminal(const std::string& backendName) {
+  // A tennis-ball-like sphere (r = 33.5 mm, m = 57 g) with the seed's C_D(Re), 30 s at 60 Hz.
+  const double r = 0.0335, m = 0.057;
+  const auto residual = [&](double v) {
+    const double re = 1.225 * v * 2.0 * r / 1.789e-5;
+    return 0.5 * 1.225 * v * v * kPi * r * r * seedCd(re) - m * kG;
+  };
+  double lo = 1e-3, hi = 200.0;
+  for (int i = 0; i < 200; ++i) (residual(0.5 * (lo + hi)) > 0 ? hi : lo) = 0.5 * (lo + hi);
+  const double vt = 0.5 * (lo + hi);
+  Scene scene = ballScene(r, m, Fluid::air(), std::nullopt);
+  scene.bodies[0].position = Vec3(0, 0, 1000);
+  auto backend = createBackend(backendName);
+  Simulation sim(scene, *backend);
+  Outcome o;
+  Curve ref = curve("terminal speed (bisection)", true), run = curve(backendName);
+  for (int i = 1; i <= 60 * 30; ++i) {
+    sim.step(1.0 / 60.0);
+    if (i % 6 == 0 && i <= 60 * 15) {
+      ref.points.emplace_back(sim.time(), vt);
+      run.points.emplace_back(sim.time(), -sim.states()[0].linearVelocity.z());
+    }
+  }
+  o.curves = {ref, run};
+  o.checks.push_back({"terminal speed (m/s)", vt, -sim.states()[0].linearVelocity.z(),
+                      1e-6 * vt});
+  return o;
+}
+
+// ---- Stokes fall ----------------------------------------------------------------------------
+
+Outcome stokesFall(const std::string& backendName) {
+  // 1 mm steel ball (7800 kg/m^3) in a glycerol-like fluid (1260 kg/m^3, 1.41 Pa s), 60 Hz.
+  const double r = 1e-3, rhoS = 7800.0, mu = 1.41;
+  const double m = rhoS * 4.0 / 3.0 * kPi * r * r * r;
+  const double stokes = m * kG / (6.0 * kPi * mu * r);
+  const double tau = m / (6.0 * kPi * mu * r);
+  auto backend = createBackend(backendName);
+  Simulation sim(ballScene(r, m, Fluid{1260.0, mu}, std::nullopt), *backend);
+  Outcome o;
+  Curve ref = curve("v_s (1 - exp(-t / tau))", true), run = curve(backendName);
+  ref.points.emplace_back(0.0, 0.0);
+  run.points.emplace_back(0.0, 0.0);
+  for (int i = 1; i <= 100; ++i)
+    ref.points.emplace_back(i * 1e-4, 1e3 * stokes * (1 - std::exp(-i * 1e-4 / tau)));
+  double highest = 0.0;
+  int reversals = 0;
+  for (int i = 0; i < 120; ++i) {
+    sim.step(1.0 / 60.0);
+    const double v = -sim.states()[0].linearVelocity.z();
+    if (v <= 0.0) ++reversals;
+    highest = std::max(highest, v);
+    if (i < 6) run.points.emplace_back(sim.time(), 1e3 * v);
+  }
+  for (int i = 1; i <= 6; ++i) ref.points.emplace_back(i / 60.0, 1e3 * stokes);
+  const double v = -sim.states()[0].linearVelocity.z();
+  o.checks.push_back({"terminal speed m g / (6 pi mu r) (mm/s)", 1e3 * stokes, 1e3 * v,
+                      1e3 * 0.01 * stokes});
+  o.checks.push_back({"highest speed over 2 s (mm/s)", 1e3 * stokes, 1e3 * highest,
+                      1e3 * 0.01 * stokes});
+  o.checks.push_back({"steps with the ball moving up (reversals)", 0.0, double(reversals), 0.0});
+  o.curves = {ref, run};
+  return o;
+}
+
+// ---- projectile with quadratic drag -------------------------------------------------------
+
+struct Rk4Path {
+  Vec3 end;
+  std::vector<Eigen::Vector2d> xz;
+};
+
+Rk4Path rk4Projectile(Vec3 x, Vec3 v, double k, double m, double duration) {
+  const Vec3 g(0, 0, -kG);
+  const auto accel = [&](const Vec3& u) { return Vec3(g - k / m * u.norm() * u); };
+  const double h = 1e-4;
+  Rk4Path out;
+  const long n = std::lround(duration / h);
+  for (long i = 0; i < n; ++i) {
+    if (i % 500 == 0) out.xz.emplace_back(x.x(), x.z());
+    const Vec3 k1v = accel(v), k1x = v;
+    const Vec3 k2v = accel(v + 0.5 * h * k1v), k2x = v + 0.5 * h * k1v;
+    const Vec3 k3v = accel(v + 0.5 * h * k2v), k3x = v + 0.5 * h * k2v;
+    const Vec3 k4v = accel(v + h * k3v), k4x = v + h * k3v;
+    x += h / 6.0 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    v += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+  }
+  out.xz.emplace_back(x.x(), x.z());
+  out.end = x;
+  return out;
+}
+
+Outcome projectile(const std::string& backendName) {
+  // A 0.43 kg, 11 cm ball (C_D = 0.25) kicked at 30 m/s, 40 degrees up, for 3 s.
+  const double r = 0.11, m = 0.43, cd = 0.25;
+  const double k = 0.5 * 1.225 * kPi * r * r * cd;
+  const Vec3 v0 = 30.0 * Vec3(std::cos(0.698), 0.0, std::sin(0.698));
+  const Rk4Path exact = rk4Projectile(Vec3(0, 0, 1), v0, k, m, 3.0);
+  Outcome o;
+  Curve run = curve(backendName + ", dt = 1/60 s");
+  const auto simulate = [&](int hz, bool record) {
+    Scene scene = ballScene(r, m, Fluid::air(), cd);
+    scene.bodies[0].position = Vec3(0, 0, 1);
+    scene.bodies[0].linearVelocity = v0;
+    auto backend = createBackend(backendName);
+    Simulation sim(scene, *backend);
+    if (record) run.points.emplace_back(0.0, 1.0);
+    for (int i = 0; i < 3 * hz; ++i) {
+      sim.step(1.0 / hz);
+      if (record) run.points.emplace_back(sim.states()[0].com.x(), sim.states()[0].com.z());
+    }
+    return (sim.states()[0].com - exact.end).norm();
+  };
+  simulate(60, true);
+  const double e240 = simulate(240, false), e480 = simulate(480, false),
+               e960 = simulate(960, false);
+  o.checks.push_back(
+      {"error ratio dt = 1/240 s : 1/480 s (first order: 2)", 2.0, e240 / e480, 0.2});
+  o.checks.push_back(
+      {"error ratio dt = 1/480 s : 1/960 s (first order: 2)", 2.0, e480 / e960, 0.2});
+  o.checks.push_back({"distance from RK4 after 3 s at dt = 1/960 s (m)", 0.0, e960, 0.02});
+  Curve ref = curve("RK4, h = 1e-4 s", true);
+  ref.points = exact.xz;
+  o.curves = {ref, run};
+  return o;
+}
+
+// ---- pendulum on a ball joint --------------------------------------------------------------
+
+// Average period (s) of a body hung from the world by a ball joint at `pivot`, released from
+// rest, from the upward zero crossings of its swing angle in the x-z plane (linear interpolation
+// within a step). `trace`, when given, receives (t, angle in degrees).
+double measurePeriod(const std::string& backendName, const BodyDesc& d, const Vec3& pivot,
+                     double dt, double duration, Curve* trace) {
+  auto backend = createBackend(backendName);
+  backend->setGravity(Vec3(0, 0, -kG));
+  const BodyId id = backend->createBody(d);
+  backend->createBallJoint(id, BodyId{}, pivot);
+  const auto angle = [&](const BodyState& s) {
+    const Vec3 r = s.com - pivot;
+    return std::atan2(r.x(), -r.z());
+  };
+  std::vector<double> crossings;
+  double previous = angle(backend->state(id));
+  if (trace) trace->points.emplace_back(0.0, previous * 180.0 / kPi);
+  const long n = std::lround(duration / dt);
+  for (long i = 1; i <= n; ++i) {
+    backend->step(dt);
+    const double a = angle(backend->state(id));
+    if (previous < 0.0 && a >= 0.0) crossings.push_back((double(i) - a / (a - previous)) * dt);
+    if (trace && i % 10 == 0) trace->points.emplace_back(double(i) * dt, a * 180.0 / kPi);
+    previous = a;
+  }
+  if (crossings.size() < 2) return std::nan("");
+  return (crossings.back() - crossings.front()) / double(crossings.size() - 1);
+}
+
+// Finite-amplitude factor of the pendulum period, 1 + theta0^2 / 16 + 11 theta0^4 / 3072.
+double amplitudeFactor(double theta0) {
+  return 1.0 + theta0 * theta0 / 16.0 + 11.0 * std::pow(theta0, 4) / 3072.0;
+}
+
+Outcome pendulum(const std::string& backendName) {
+  const double theta0 = 0.05;  // rad
+  const double dt = 1e-3;      // s
+  const Vec3 pivot(0, 0, 2);
+  Outcome o;
+  // A point-like bob: a 1 kg sphere of radius 2 cm whose centre hangs L = 1 m below the pivot.
+  {
+    const double m = 1.0, rb = 0.02, length = 1.0;
+    BodyDesc d;
+    d.shape.type = ShapeType::Sphere;
+    d.shape.radius = rb;
+    d.mass = m;
+    d.inertia = Vec3::Constant(0.4 * m * rb * rb).asDiagonal();
+    d.position = pivot + length * Vec3(std::sin(theta0), 0, -std::cos(theta0));
+    const double iPivot = 0.4 * m * rb * rb + m * length * length;
+    const double period = 2 * kPi * std::sqrt(iPivot / (m * kG * length)) * amplitudeFactor(theta0);
+    Curve trace = curve(backendName + ", bob on 1 m");
+    const double measured = measurePeriod(backendName, d, pivot, dt, 10.5, &trace);
+    o.checks.push_back({"period, 2 cm bob 1 m below the pivot (s)", period, measured,
+                        2e-5 * period});
+    o.curves.push_back(trace);
+    Curve ref = curve("theta0 cos(2 pi t / T), bob", true);
+    for (int i = 0; i <= 1050; ++i)
+      ref.points.emplace_back(i * 0.01,
+                              theta0 * 180.0 / kPi * std::cos(2 * kPi * i * 0.01 / period));
+    o.curves.insert(o.curves.begin(), ref);
+  }
+  // A physical pendulum: a uniform 2 kg rod, 1 m x 3 cm x 3 cm, hung from one end.
+  {
+    const double m = 2.0, length = 1.0, w = 0.03;
+    BodyDesc d;
+    d.shape.type = ShapeType::Box;
+    d.shape.size = Vec3(w, w, length);
+    d.shape.center = Vec3(0, 0, -0.5 * length);
+    d.comOffset = d.shape.center;
+    d.mass = m;
+    const double across = m * (w * w + length * length) / 12.0;
+    d.inertia = Vec3(across, across, m * 2.0 * w * w / 12.0).asDiagonal();
+    d.position = pivot;
+    d.orientation = Quat(Eigen::AngleAxisd(-theta0, Vec3::UnitY()));  // COM toward +x
+    const double dist = 0.5 * length;
+    const double iPivot = across + m * dist * dist;
+    const double period = 2 * kPi * std::sqrt(iPivot / (m * kG * dist)) * amplitudeFactor(theta0);
+    const double measured = measurePeriod(backendName, d, pivot, dt, 10.5, nullptr);
+    o.checks.push_back({"period, 1 m rod hung from its end (s)", period, measured,
+                        2e-5 * period});
+  }
+  return o;
+}
+
+// ---- free rigid body: angular momentum and energy ------------------------------------------
+
+struct SpinResult {
+  double momentumDrift = 0.0;  // largest |L - L0| / |L0|
+  double energyLoss = 0.0;     // largest 1 - E / E0
+  double energyGain = -1.0;    // largest E / E0 - 1 (negative: E never rose above E0)
+  double tumble = 0.0;         // largest angle (rad) between omega and omega0
+};
+
+SpinResult spin(const std::string& backendName, double dt, double duration, Curve* energy) {
+  auto backend = createBackend(backendName);
+  backend->setGravity(Vec3::Zero());
+  BodyDesc d;
+  d.shape.type = ShapeType::Box;
+  d.shape.size = Vec3(0.5, 0.35, 0.2);
+  d.mass = 3.0;
+  // Principal moments 0.03, 0.05, 0.07 kg m^2 on axes turned 0.7 rad about (1, -0.5, 0.3): a
+  // full tensor in the reference frame, and a COM away from the reference origin.
+  const Mat3 turn = Eigen::AngleAxisd(0.7, Vec3(1, -0.5, 0.3).normalized()).toRotationMatrix();
+  d.inertia = turn * Vec3(0.03, 0.05, 0.07).asDiagonal() * turn.transpose();
+  d.comOffset = Vec3(0.05, -0.03, 0.02);
+  d.orientation = Quat(Eigen::AngleAxisd(0.4, Vec3(0.3, -1.0, 0.2).normalized()));
+  d.angularVelocity = Vec3(2.0, 4.0, 1.0);  // rad/s, not along a principal axis
+  const BodyId id = backend->createBody(d);
+  const auto momentum = [&](const BodyState& s) {
+    const Mat3 rot = s.orientation.toRotationMatrix();
+    return Vec3(rot * d.inertia * rot.transpose() * s.angularVelocity);
+  };
+  const BodyState s0 = backend->state(id);
+  const Vec3 l0 = momentum(s0);
+  const double e0 = 0.5 * s0.angularVelocity.dot(l0);
+  SpinResult out;
+  const long n = std::lround(duration / dt);
+  if (energy) energy->points.emplace_back(0.0, 1.0);
+  for (long i = 1; i <= n; ++i) {
+    backend->step(dt);
+    const BodyState s = backend->state(id);
+    const Vec3 l = momentum(s);
+    const double e = 0.5 * s.angularVelocity.dot(l) / e0 - 1.0;
+    out.momentumDrift = std::max(out.momentumDrift, (l - l0).norm() / l0.norm());
+    out.energyLoss = std::max(out.energyLoss, -e);
+    out.energyGain = std::max(out.energyGain, e);
+    const double c = s.angularVelocity.normalized().dot(d.angularVelocity.normalized());
+    out.tumble = std::max(out.tumble, std::acos(std::clamp(c, -1.0, 1.0)));
+    if (energy && (n <= 600 || i % (n / 600) == 0)) energy->points.emplace_back(i * dt, 1.0 + e);
+  }
+  return out;
+}
+
+Outcome angularMomentum(const std::string& backendName) {
+  Outcome o;
+  Curve fine = curve(backendName + ", dt = 0.5 ms"), game = curve(backendName + ", dt = 1/60 s");
+  const SpinResult a = spin(backendName, 1e-3, 10.0, nullptr);
+  const SpinResult h = spin(backendName, 5e-4, 10.0, &fine);
+  const SpinResult g = spin(backendName, 1.0 / 60.0, 10.0, &game);
+  // Both engines advance the rotation to first order: the drift must halve with dt.
+  o.checks.push_back({"|L - L0| drift ratio, dt = 1 ms : 0.5 ms (first order: 2)", 2.0,
+                      a.momentumDrift / h.momentumDrift, 0.25});
+  o.checks.push_back({"energy loss ratio, dt = 1 ms : 0.5 ms (first order: 2)", 2.0,
+                      a.energyLoss / h.energyLoss, 0.25});
+  o.checks.push_back(
+      {"largest |L - L0| / |L0| over 10 s, dt = 0.5 ms", 0.0, h.momentumDrift, 0.01});
+  o.checks.push_back({"largest 1 - E / E0 over 10 s, dt = 0.5 ms", 0.0, h.energyLoss, 0.02});
+  o.checks.push_back(
+      {"largest |L - L0| / |L0| over 10 s, dt = 1/60 s", 0.0, g.momentumDrift, 0.15});
+  o.checks.push_back({"largest 1 - E / E0 over 10 s, dt = 1/60 s", 0.0, g.energyLoss, 0.3});
+  // Dissipation, never gain: the stable direction, at either step.
+  o.checks.push_back({"largest E / E0 - 1 (energy gain), dt = 1/60 s", 0.0,
+                      std::max(g.energyGain, 0.0), 1e-9});
+  o.checks.push_back({"largest E / E0 - 1 (energy gain), dt = 0.5 ms", 0.0,
+                      std::max(h.energyGain, 0.0), 1e-9});
+  // The body tumbles: omega swings far from its start, so conservation is not trivial.
+  o.checks.push_back({"largest angle between omega and omega0 (rad), > 0.5", 1.5, h.tumble, 1.0});
+  o.curves = {fine, game};
+  return o;
+}
+
+// ---- flat plate falling broadside -----------------------------------------------------------
+
+Outcome paperSquare(const std::string& backendName) {
+  // 0.1 g, 5 cm x 5 cm x 0.1 mm paper square falling flat at dt = 1/60 s for 10 s.
+  Scene scene;
+  BodySpec b;
+  b.name = "paper";
+  b.shape.type = ShapeType::Box;
+  b.shape.size = Vec3(0.05, 0.05, 1e-4);
+  b.shape.center = Vec3(0, 0, 0.5e-4);
+  b.comOffset = b.shape.center;
+  b.mass = 1e-4;
+  b.inertia = Vec3(b.mass * (0.0025 + 1e-8) / 12, b.mass * (0.0025 + 1e-8) / 12,
+                   b.mass * 0.005 / 12)
+                  .asDiagonal();
+  b.position = Vec3(0, 0, 100);
+  b.aero.kind = AeroKind::FlatPlate;
+  scene.bodies.push_back(b);
+  // C_N90 = 1.11 + 0.018 A, A = 1: 1.128 by hand.
+  const double vt = std::sqrt(2.0 * 1e-4 * kG / (1.225 * 0.0025 * 1.128));
+  auto backend = createBackend(backendName);
+  Simulation sim(scene, *backend);
+  double fastest = 0.0;
+  Outcome o;
+  Curve ref = curve("sqrt(2 m g / (rho S 1.128))", true), run = curve(backendName);
+  for (int i = 1; i <= 600; ++i) {
+    sim.step(1.0 / 60.0);
+    fastest = std::max(fastest, sim.states()[0].linearVelocity.norm());
+    if (i <= 120) {
+      ref.points.emplace_back(sim.time(), vt);
+      run.points.emplace_back(sim.time(), -sim.states()[0].linearVelocity.z());
+    }
+  }
+  o.curves = {ref, run};
+  o.checks.push_back({"terminal speed sqrt(2 m g / (rho S 1.128)) (m/s)", vt,
+                      -sim.states()[0].linearVelocity.z(), 1e-3 * vt});
+  o.checks.push_back({"highest speed, no overshoot beyond 1.05 v_t (m/s)", vt, fastest,
+                      0.05 * vt});
+  return o;
+}
+
+// ---- engine-free: plate normal force, lift slope, atmosphere -------------------------------
+
+Outcome normalForceCase(const std::string&) {
+  Outcome o;
+  // The formula evaluated by hand.
+  o.checks.push_back({"C_N90 formula 1.11 + 0.018 A at A = 1", 1.128,
+                      plateNormalForceCoefficient(1.0), 1e-12});
+  o.checks.push_back({"C_N90 formula at A = 10", 1.29, plateNormalForceCoefficient(10.0), 1e-12});
+  FlatPlateParams square;
+  const double broadside = plateCoefficients(kPi / 2, 1.0, 0.0, 1.0, square).drag;
+  o.checks.push_back({"square plate C_D at alpha = 90 deg (model)", 1.128, broadside, 1e-9});
+  // Published drag of plates normal to the flow: 1.17 for a square (S. F. Hoerner,
+  // Fluid-Dynamic Drag, 1965, ch. 3); 1.18, 1.2, 1.3, 1.5 at side ratios 1, 5, 10, 20 (F. M.
+  // White, Fluid Mechanics, table 7.3, after Hoerner). Tolerance 5 %: the measurements
+  // themselves scatter by that much between tunnels (free-stream turbulence, blockage).
+  struct Published {
+    double sideRatio, cd;
+    const char* source;
+  };
+  const std::array<Published, 5> published{{{1, 1.17, "Hoerner"},
+                                            {1, 1.18, "White"},
+                                            {5, 1.2, "White"},
+                                            {10, 1.3, "White"},
+                                            {20, 1.5, "White"}}};
+  Curve model = curve("model 1.11 + 0.018 A"),
+        data = curve("published (White, table 7.3; points joined)", true);
+  for (int i = 0; i <= 50; ++i)
+    model.points.emplace_back(1 + 0.5 * i, plateNormalForceCoefficient(1 + 0.5 * i));
+  for (const Published& p : published) {
+    o.checks.push_back({"C_N90 at A = " + std::to_string(int(p.sideRatio)) + " vs " + p.source,
+                        p.cd, plateNormalForceCoefficient(p.sideRatio), 0.05 * p.cd});
+    if (std::string(p.source) == "White") data.points.emplace_back(p.sideRatio, p.cd);
+  }
+  o.curves = {data, model};
+  return o;
+}
+
+Outcome liftSlopeCase(const std::string&) {
+  // Helmbold's slope pi A / (1 + sqrt(1 + (A / (2 cos L))^2)) evaluated by hand to 8 digits,
+  // and its limits: Jones' slender wing pi A / 2 as A -> 0, thin-airfoil 2 pi as A -> infinity.
+  Outcome o;
+  const double deg30 = kPi / 6;
+  o.checks.push_back({"slope at A = 1 (per rad)", 1.48325885, plateLiftSlope(1, 0), 1e-7});
+  o.checks.push_back({"slope at A = 2 (per rad)", 2.60258057, plateLiftSlope(2, 0), 1e-7});
+  o.checks.push_back({"slope at A = 6 (per rad)", 4.52866374, plateLiftSlope(6, 0), 1e-7});
+  o.checks.push_back(
+      {"slope at A = 4, sweep 30 deg (per rad)", 3.57343161, plateLiftSlope(4, deg30), 1e-7});
+  // The limits hold to A^2 / 16 (6e-6) and 2 / A (2e-6) relative at these A.
+  o.checks.push_back({"A = 0.01 vs slender wing pi A / 2 (per rad)", kPi * 0.01 / 2,
+                      plateLiftSlope(0.01, 0), 1e-5 * kPi * 0.01 / 2});
+  o.checks.push_back({"A = 1e6 vs thin airfoil 2 pi (per rad)", 2 * kPi, plateLiftSlope(1e6, 0),
+                      1e-5 * 2 * kPi});
+  Curve model = curve("gale plateLiftSlope"), jones = curve("pi A / 2 (slender wing)", true),
+        thin = curve("2 pi (thin airfoil)", true);
+  for (int i = 1; i <= 100; ++i) {
+    const double a = 0.2 * i;
+    model.points.emplace_back(a, plateLiftSlope(a, 0));
+    if (a <= 4) jones.points.emplace_back(a, kPi * a / 2);
+    thin.points.emplace_back(a, 2 * kPi);
+  }
+  o.curves = {jones, thin, model};
+  return o;
+}
+
+Outcome isaDensity(const std::string&) {
+  // U.S. Standard Atmosphere 1976 (= ISA below 32 km) density by geometric altitude, 5
+  // significant digits; gale's Fluid::standardAtmosphere takes geometric altitude. The ICAO
+  // table's 0.7364 at 5 km and 0.3639 at the 11 km tropopause are by geopotential altitude H,
+  // which is the geometric altitude Z = r H / (r - H), r = 6 356 766 m.
+  const std::array<std::pair<double, double>, 7> table{{{0, 1.2250}, {1000, 1.1117},
+                                                        {5000, 0.73643}, {10000, 0.41351},
+                                                        {11000, 0.36480}, {15000, 0.19476},
+                                                        {20000, 0.088910}}};
+  Outcome o;
+  Curve model = curve("Fluid::standardAtmosphere");
+  Curve data = curve("U.S. Standard Atmosphere 1976 table (points joined)", true);
+  for (const auto& [z, rho] : table) {
+    o.checks.push_back({"density at " + std::to_string(int(z)) + " m geometric (kg/m^3)", rho,
+                        Fluid::standardAtmosphere(z).density, 1e-4});
+    data.points.emplace_back(z / 1000, rho);
+  }
+  const double r = 6356766.0;
+  const std::array<std::pair<double, double>, 2> geopotential{{{5000, 0.73612}, {11000, 0.36391}}};
+  for (const auto& [h, rho] : geopotential) {
+    const double z = r * h / (r - h);
+    o.checks.push_back({"density at " + std::to_string(int(h)) + " m geopotential (kg/m^3)", rho,
+                        Fluid::standardAtmosphere(z).density, 1e-4});
+  }
+  for (int i = 0; i <= 80; ++i)
+    model.points.emplace_back(0.25 * i, Fluid::standardAtmosphere(250.0 * i).density);
+  o.curves = {data, model};
+  return o;
+}
+
+// ---- contacts ------------------------------------------------------------------------------
+
+Outcome contactSphereDrop(const std::string& backendName) {
+  const double dt = 1.0 / 60.0, r = 0.0335, m = 0.057, z0 = 30.0;
+  const auto agg = measureContacts(std::string(GALE_SOURCE_DIR) + "/scenes/sphere_drop.scene",
+                                   backendName, dt, 6.0);
+  Outcome o;
+  // Heights for the plot: both balls on this backend, and the free fall of the plain one.
+  {
+    const Scene scene =
+        loadSceneFile(std::string(GALE_SOURCE_DIR) + "/scenes/sphere_drop.scene").scene;
+    auto backend = createBackend(backendName);
+    Simulation sim(scene, *backend);
+    Curve ref = curve("free fall z0 - g t^2 / 2 to z = r", true);
+    std::vector<Curve> runs;
+    for (const BodySpec& b : scene.bodies) runs.push_back(curve(backendName + ", " + b.name));
+    const double landing = std::sqrt(2 * (z0 - r) / kG);
+    for (int i = 0; i <= 360; ++i) {
+      if (i > 0) sim.step(dt);
+      for (std::size_t b = 0; b < runs.size(); ++b)
+        runs[b].points.emplace_back(sim.time(), sim.states()[b].com.z());
+      if (i * dt <= landing) ref.points.emplace_back(i * dt, z0 - 0.5 * kG * i * dt * i * dt);
+    }
+    ref.points.emplace_back(landing, r);
+    o.curves.push_back(ref);
+    o.curves.insert(o.curves.end(), runs.begin(), runs.end());
+  }
+  for (const ContactAggregate& a : agg) {
+    const bool drag = a.body == "Ball";
+    const Vec3 start = drag ? Vec3(0, 0, z0) : Vec3(0.5, 0, z0);
+    // First contact: the exact path reaches z = r at t*. Semi-implicit Euler runs ahead of it
+    // by up to g t dt / 2 (half a step at the impact speed g t), the step that crosses ends up
+    // to one step later, and an engine answers in that step (Bullet) or the next (ODE, which
+    // needs a penetration): within [t* - dt / 2, t* + 2 dt].
+    o.checks.push_back({a.body + ": first contact time (s)", sphereDropContactTime(r, m, z0, drag),
+                        a.touched ? a.firstContact : std::nan(""), 2 * dt});
+    // No horizontal force acts before the contact.
+    o.checks.push_back({a.body + ": landing point, horizontal offset (m)", 0.0,
+                        Vec3(a.landing - start).head<2>().norm(), 1e-9});
+    // At rest on the ground: centre at z = r, within the engines' contact slop.
+    // Bounce: the ground's restitution e = 0.3 of the normal impact speed. The contact step
+    // also adds up to g dt of gravity (and drag) to the rebound: tolerance g dt / v_impact.
+    const double vin = -a.landingVelocity.z();
+    o.checks.push_back({a.body + ": rebound / impact speed (restitution)", 0.3,
+                        a.reboundVelocity.z() / vin, kG * dt / vin});
+    // ODE keeps resting contacts 1e-4 m deep (its surface layer); Bullet rests on the surface.
+    o.checks.push_back({a.body + ": rest height of the centre (m)", r, a.rest.z(), 2e-4});
+    o.checks.push_back({a.body + ": rest speed (m/s)", 0.0, a.restSpeed, 1e-6});
+  }
+  return o;
+}
+
+}  // namespace
+
+std::vector<ContactAggregate> measureContacts(const std::string& scenePath,
+                                              const std::string& backendName, double dt,
+                                              double duration) {
+  const Scene scene = loadSceneFile(scenePath).scene;
+  auto backend = createBackend(backendName);
+  Simulation sim(scene, *backend);
+  const std::size_t n = scene.bodies.size();
+  std::vector<ContactAggregate> out(n);
+  for (std::size_t b = 0; b < n; ++b) out[b].body = scene.bodies[b].name;
+  std::vector<BodyState> before(sim.states().begin(), sim.states().end());
+  const long steps = std::lround(duration / dt);
+  for (long k = 0; k < steps; ++k) {
+    sim.step(dt);
+    std::vector<Vec3> aero(n, Vec3::Zero());
+    for (const AppliedForce& f : sim.lastAeroForces()) aero[f.body.index] += f.force;
+    for (std::size_t b = 0; b < n; ++b) {
+      const BodySpec& spec = scene.bodies[b];
+      if (spec.isStatic || out[b].touched) continue;
+      const Vec3 dp = spec.mass * (sim.states()[b].linearVelocity - before[b].linearVelocity);
+      const Vec3 free = dt * (spec.mass * scene.world.gravity + aero[b]);
+      if ((dp - free).norm() > 1e-6 * spec.mass * scene.world.gravity.norm() * dt) {
+        out[b].touched = true;
+        out[b].firstContact = sim.time();
+        out[b].landing = before[b].com;
+        out[b].landingVelocity = before[b].linearVelocity;
+        out[b].reboundVelocity = sim.states()[b].linearVelocity;
+      }
+    }
+    before.assign(sim.states().begin(), sim.states().end());
+  }
+  for (std::size_t b = 0; b < n; ++b) {
+    out[b].rest = sim.states()[b].com;
+    out[b].restSpeed = sim.states()[b].linearVelocity.norm();
+  }
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](const ContactAggregate& a) {
+                             return scene.bodies[*scene.findBody(a.body)].isStatic;
+                           }),
+            out.end());
+  return out;
+}
+
+double sphereDropContactTime(double radius, double mass, double z0, bool drag) {
+  const double rho = 1.225, mu = 1.789e-5;
+  const double area = kPi * radius * radius;
+  // State (z, w) with w the downward speed; dw/dt = g - rho w^2 S C_D(Re) / (2 m).
+  const auto accel = [&](double w) {
+    if (!drag || w <= 0.0) return kG;
+    const double re = rho * w * 2.0 * radius / mu;
+    return kG - 0.5 * rho * w * w * area * seedCd(re) / mass;
+  };
+  const double h = 1e-5;
+  double z = z0, w = 0.0, t = 0.0;
+  while (true) {
+    const double k1w = accel(w), k1z = -w;
+    const double k2w = accel(w + 0.5 * h * k1w), k2z = -(w + 0.5 * h * k1w);
+    const double k3w = accel(w + 0.5 * h * k2w), k3z = -(w + 0.5 * h * k2w);
+    const double k4w = accel(w + h * k3w), k4z = -(w + h * k3w);
+    const double zNext = z + h / 6.0 * (k1z + 2 * k2z + 2 * k3z + k4z);
+    const double wNext = w + h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w);
+    if (zNext <= radius) return t + h * (z - radius) / (z - zNext);  // linear within h
+    z = zNext;
+    w = wNext;
+    t += h;
+  }
+}
+
+const std::vector<Case>& allCases() {
+  static const std::vector<Case> cases{
+      {"free_fall", "free fall in vacuum, dt = 0.01 s",
+       "v = g t, z = z0 - g t^2 / 2 (closed form)",
+       "velocity: round-off (both engines step v += g dt exactly); drop: semi-implicit Euler "
+       "runs ahead of the exact fall by exactly g t dt / 2",
+       false, "time t (s)", "fall speed (m/s)", freeFall},
+      {"tanh_profile", "quadratic-drag fall, fixed C_D = 0.5, dt = 1/600 s",
+       "v(t) = v_t tanh(g t / v_t), v_t = sqrt(2 m g / (rho S C_D)) (closed form)",
+       "first-order stepping: 2e-3 v_t over 0-10 s; at 20 s only round-off and the converged "
+       "implicit drag remain (1e-6 v_t)",
+       false, "time t (s)", "fall speed (m/s)", tanhProfile},
+      {"seed_terminal", "terminal speed with the seed's C_D(Re), 60 Hz",
+       "root of m g = rho V^2 S C_D(Re(V)) / 2 by bisection (law written out in the case)",
+       "1e-6 relative: after 30 s only the converged fixed point remains", false, "time t (s)",
+       "fall speed (m/s)", seedTerminal},
+      {"stokes_fall", "Stokes fall in a viscous fluid at dt = 1/60 s (14 drag time constants)",
+       "v_s = m g / (6 pi mu r) (Stokes; Re = 0.02, where the seed's law is within 0.5 % of 24/Re)",
+       "1 %: the seed law's 6/(1 + sqrt Re) + 0.4 terms add 0.5 % at Re = 0.02", false,
+       "time t (s)", "fall speed (mm/s)", stokesFall},
+      {"projectile", "quadratic-drag projectile, 30 m/s at 40 degrees, 3 s",
+       "RK4 integration (h = 1e-4 s) of m dv/dt = m g - k |v| v written in the case",
+       "first order: the error halves with dt (ratio 2 +- 0.2); 2 cm at 960 Hz is the "
+       "first-order error bound (about v dt over the flight) with margin",
+       false, "horizontal distance x (m)", "height z (m)", projectile},
+      {"pendulum", "small-amplitude pendulum on a ball joint, theta0 = 0.05 rad, dt = 1 ms",
+       "T = 2 pi sqrt(I_pivot / (m g d)) (1 + theta0^2 / 16 + 11 theta0^4 / 3072)",
+       "2e-5 relative: semi-implicit Euler shifts an oscillator's period by (omega dt)^2 / 24 = "
+       "4e-7 and the next amplitude term is 1e-10; the rest is room for the joints' position "
+       "correction, which feeds O(dt^2) drift back as a small extra stiffness",
+       false, "time t (s)", "swing angle (deg)", pendulum, "tests/backends/conformance_test.cpp"},
+      {"angular_momentum",
+       "free asymmetric body (principal moments 0.03, 0.05, 0.07 kg m^2, full tensor) tumbling",
+       "L = R I R^T omega and E = omega . L / 2 are constants of torque-free motion (Euler)",
+       "both engines' rotation steps are first order and dissipative: the drift must halve with "
+       "dt (2 +- 0.25) and the energy must never rise; at dt = 0.5 ms over 10 s (16 turns) L "
+       "within 1 % and E within 2 %; at dt = 1/60 s regression bounds of 15 % and 30 %",
+       false, "time t (s)", "kinetic energy E / E0", angularMomentum,
+       "tests/backends/conformance_test.cpp"},
+      {"paper_square", "0.1 g, 5 cm paper square falling flat at dt = 1/60 s",
+       "v_t = sqrt(2 m g / (rho S C_N90)), C_N90 = 1.128 evaluated by hand",
+       "1e-3 relative after 10 s (converged); 5 % overshoot bound", false, "time t (s)",
+       "fall speed (m/s)", paperSquare},
+      {"plate_normal_force", "flat plate square to the flow: C_N90 = 1.11 + 0.018 A",
+       "the formula by hand; published plate drag (Hoerner, Fluid-Dynamic Drag; White, Fluid "
+       "Mechanics, table 7.3)",
+       "formula: round-off; published: 5 %, the scatter between the experiments", true,
+       "side ratio A", "normal-force coefficient C_N90", normalForceCase},
+      {"plate_lift_slope", "plate lift-curve slope (Helmbold)",
+       "pi A / (1 + sqrt(1 + (A / (2 cos L))^2)) by hand; limits pi A / 2 (Jones) and 2 pi",
+       "1e-7 absolute (the hand values' 8 digits); limits at A = 0.01 and 1e6 within 1e-6, 1e-5",
+       true, "aspect ratio A", "lift-curve slope (per rad)", liftSlopeCase},
+      {"isa_density", "ISA density at altitude",
+       "U.S. Standard Atmosphere 1976 / ICAO ISA table values (5 digits)",
+       "1e-4 kg/m^3: the tables' last digit", true, "geometric altitude (km)",
+       "density (kg/m^3)", isaDensity},
+      {"contact_sphere_drop", "scenes/sphere_drop.scene, dt = 1/60 s, 6 s",
+       "first contact: free fall (Plain) or an RK4 integration of the seed-law drag fall (Ball) "
+       "to z = r; landing point: the release point; rest: centre at z = r",
+       "contact time 2 dt (the discrete path leads by up to half a step; crossing and answer "
+       "take up to two steps); landing "
+       "1e-9 m (nothing pushes sideways); restitution g dt / v_impact (the step's own "
+       "gravity); rest height 2e-4 m (ODE's 1e-4 m surface layer, "
+       "doubled); rest speed 1e-6 m/s (at rest)",
+       false, "time t (s)", "height of the centre z (m)", contactSphereDrop,
+       "tests/backends/contact_agreement_test.cpp"},
+  };
+  return cases;
+}
+
+const Case& findCase(const std::string& id) {
+  for (const Case& c : allCases())
+    if (c.id == id) return c;
+  throw std::invalid_argument("no validation case '" + id + "'");
+}
+
+}  // namespace gale::validation
