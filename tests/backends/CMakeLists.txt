@@ -8,4 +8,11 @@ endif()
 # The same checks on every compiled backend, and the cross-backend comparisons.
 gale_add_test(conformance_test
   SOURCES conformance_test.cpp cross_backend_test.cpp aero_flight_test.cpp shipped_scenes_test.cpp validation_test.cpp
-  LIBS gale::backends gale::loaders gale::core)
+          contact_agreement_test.cpp golden_test.cpp
+  LIBS gale_validation_cases gale::backends gale::loaders gale::core)
+
+# Long runs of the banner and particle scenes on every backend (GALE_SOAK_STEPS, default 1000).
+gale_add_test(soak_test SOURCES soak_test.cpp LIBS gale::backends gale::loaders gale::core)
+
+# The shipped kite flies for 30 s on every compiled backend.
+gale_add_test(kite_test SOURCES kite_test.cpp LIBS gale::backends gale::loaders gale::core)
