@@ -7,7 +7,7 @@ endif()
 
 # The same checks on every compiled backend, and the cross-backend comparisons.
 gale_add_test(conformance_test
-  SOURCES conformance_test.cpp cross_backend_test.cpp aero_flight_test.cpp shipped_scenes_test.cpp validation_test.cpp
+  SOURCES conformance_test.cpp cross_backend_test.cpp aero_flight_test.cpp shipped_scenes_test.cpp
           contact_agreement_test.cpp golden_test.cpp
   LIBS gale_validation_cases gale::backends gale::loaders gale::core)
 

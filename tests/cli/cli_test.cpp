@@ -143,6 +143,30 @@ TEST(Cli, DragOnlySceneCsvMatchesAcrossBackends) {
 
 namespace {
 
+TEST(Cli, StatsAccountForTheWholeRun) {
+  // --stats: the header counts the steps (0.5 s at 1/60 s is 30) and bodies; the measured parts
+  // of the wall time (load, aerodynamics, engine, output) are not negative and leave a
+  // remainder ("other") that is not negative either, so nothing is counted twice; the step rate
+  // is the step count over the wall time. No time is asserted, only the report's consistency.
+  const Result r = run("run " + scene("drag_only") + " --backend ode --duration 0.5 --stats");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("gale run: 30 steps, 0.5 s simulated on ode, 3 bodies (3 aerodynamic)"),
+            std::string::npos)
+      << r.output;
+  const auto number = [&](const std::string& label) {
+    const std::size_t at = r.output.find("  " + label);
+    if (at == std::string::npos) return -1.0;
+    return std::stod(r.output.substr(at + 2 + label.size()));
+  };
+  const double wall = number("wall time");
+  ASSERT_GT(wall, 0.0) << r.output;
+  for (const char* label : {"load and build", "aerodynamics", "engine step", "output (CSV, PNG)"})
+    EXPECT_GE(number(label), 0.0) << label << "\n" << r.output;
+  EXPECT_GE(number("other"), -1e-6) << r.output;  // printed to 1e-6 s
+  // The wall time is printed to 1e-6 s, so the rate is known to about 0.3 % on a fast run.
+  EXPECT_NEAR(number("steps per second"), 30.0 / wall, 0.01 * 30.0 / wall) << r.output;
+}
+
 TEST(CliTunnel, SquarePlatePolarIsContinuousWithBroadsideValues) {
   const Result r = run("tunnel " + std::string(GALE_SOURCE_DIR) +
                        "/tests/cli/data/square_plate.scene --body Square --speed 10 --alpha -180:180:1");
