@@ -154,6 +154,20 @@ TEST(RunPictures, StrobeCameraFollowAndOverlays) {
   // The same command gives the same bytes.
   EXPECT_EQ(all, png("again.png", ""));
 
+  // A scene's Camera block frames the picture as --camera with the same values does.
+  const fs::path withCamera = dir / "with_camera.scene";
+  {
+    std::ifstream in(scene("drag_only"), std::ios::binary);
+    std::ofstream out(withCamera, std::ios::binary);
+    out << in.rdbuf() << "\nCamera\nEye: (8, -30, 6)\nTarget: (8, 0, 2)\nFieldOfView: 50\n";
+  }
+  const fs::path fromBlock = dir / "camera_block.png";
+  const Result rb = run("run " + withCamera.string() + " --backend " + firstBackend() +
+                        " --duration 1 --width 160 --height 90 --supersample 1 --overlays none" +
+                        " --png " + fromBlock.string());
+  ASSERT_EQ(rb.status, 0) << rb.output;
+  EXPECT_EQ(readBytes(fromBlock), camera);
+
   // Bad picture flags are usage errors.
   for (const std::string& bad :
        {std::string("--camera 1,2,3"), std::string("--camera \"1,2,3:1,2,3\""),
