@@ -1,6 +1,6 @@
 // The same scene on every pair of compiled backends. Without contacts or joints, both engines
 // integrate the same semi-implicit Euler step, so the trajectories agree to round-off; the
-// tolerance 1e-6 m over 2 s is the project's stated contract (docs/validation.md).
+// tolerance 1e-6 m is the project's stated contract (docs/validation.md).
 
 #include <string>
 #include <vector>
@@ -43,6 +43,37 @@ TEST(CrossBackend, DragOnlySceneAgreesWithinOneMicrometre) {
     EXPECT_LT(worst, 1e-6) << names[0] << " vs " << names[k];
     // The scene really moves: the thrown ball travels metres.
     EXPECT_GT((reference[steps][0].com - reference[0][0].com).norm(), 5.0);
+  }
+}
+
+TEST(CrossBackend, TurningPlatesAgreeToRoundOffBeforeTheyLand) {
+  // Flat plates turning slowly in the air (the falling card, Box01 in its first second, both
+  // before any contact): the lift, drag and moving centre of pressure feed the orientation back
+  // into the path, and still both engines agree to round-off, because both advance the
+  // orientation by the same exponential map of omega dt, and the one term they treat
+  // differently, the gyroscopic omega x I omega, is of order |omega|^2 I and negligible at these
+  // spins (under 1 rad/s). A fast spinner (scenes/frisbee.scene, 60 rad/s) is where the engines'
+  // gyroscopic integrators part (docs/validation.md, "Cross-backend agreement").
+  const std::vector<std::string> names = availableBackends();
+  if (names.size() < 2) GTEST_SKIP() << "needs two compiled backends";
+  for (const char* name : {"card", "box01_plate"}) {
+    const Scene scene =
+        loadSceneFile(std::string(GALE_SOURCE_DIR) + "/scenes/" + name + ".scene").scene;
+    const double dt = 1.0 / 60.0;
+    const int steps = 60;  // 1 s, before either plate reaches the ground
+    const auto reference = runScene(names[0], scene, dt, steps);
+    const auto other = runScene(names[1], scene, dt, steps);
+    double worstPath = 0.0, worstTurn = 0.0, turned = 0.0;
+    for (int i = 0; i <= steps; ++i) {
+      worstPath = std::max(worstPath, (reference[i][0].com - other[i][0].com).norm());
+      const Quat& q = reference[i][0].orientation;
+      worstTurn = std::max(worstTurn, q.angularDistance(other[i][0].orientation));
+      turned = std::max(turned, q.angularDistance(reference[0][0].orientation));
+    }
+    EXPECT_LT(worstPath, 1e-6) << name;  // m
+    EXPECT_LT(worstTurn, 1e-6) << name;  // rad
+    EXPECT_GT(turned, 0.05) << name << " turned " << turned;  // rad: the feedback is there
+    EXPECT_GT(reference[steps][0].com.z(), 0.05) << name;  // m: still in the air
   }
 }
 
