@@ -56,17 +56,7 @@ std::vector<std::string> listing(const fs::path& dir) {
 }
 
 std::vector<std::vector<std::string>> readCsv(const fs::path& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
+  return gale::testing::readCsvCells(path.string());
 }
 
 std::string slurp(const fs::path& p) {

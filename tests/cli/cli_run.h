@@ -4,7 +4,10 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace gale::testing {
 
@@ -30,6 +33,21 @@ inline CliResult runCli(const std::string& args, const std::string& env = "") {
 /// Path of a shipped scene, scenes/NAME.scene.
 inline std::string shippedScene(const std::string& name) {
   return std::string(GALE_SOURCE_DIR) + "/scenes/" + name + ".scene";
+}
+
+/// The cells of a comma-separated file, row by row (no quoting: gale's CSV has none).
+inline std::vector<std::vector<std::string>> readCsvCells(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
 }
 
 }  // namespace gale::testing

@@ -32,17 +32,7 @@ std::string tempPath(const std::string& name) {
 }
 
 std::vector<std::vector<std::string>> readCsv(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
+  return gale::testing::readCsvCells(path);
 }
 
 TEST(Cli, VersionAndHelp) {
