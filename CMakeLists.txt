@@ -2,26 +2,40 @@ cmake_minimum_required(VERSION 3.22)
 project(gale VERSION 0.1.0 DESCRIPTION "Simple, fast, stable aerodynamics for rigid-body game physics"
         LANGUAGES C CXX)
 
+# Defaults suit both a top-level build (everything) and a subproject (add_subdirectory or
+# FetchContent: the libraries only, no CLI, tests or benchmarks, and their dependencies not needed).
 option(GALE_WITH_ODE "Build the ODE backend" ON)
 option(GALE_WITH_BULLET "Build the Bullet backend (double precision)" ON)
 option(GALE_WITH_RENDER "Build the OSMesa renderer" ON)
+option(GALE_BUILD_CLI "Build the gale command-line program" ${PROJECT_IS_TOP_LEVEL})
 option(GALE_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL})
 option(GALE_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(GALE_INSTALL "Generate install rules and the gale CMake package (find_package(gale))" ON)
 option(GALE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GALE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; see scripts/fuzz)" OFF)
 
-set(CMAKE_CXX_STANDARD 20)
+# Every gale library requires C++20 as a usage requirement (gale_library); these only set the
+# default for gale's own folders, leaving a parent project's newer standard alone.
+if(NOT DEFINED CMAKE_CXX_STANDARD)
+  set(CMAKE_CXX_STANDARD 20)
+endif()
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+# A parent project chooses its own build type and tooling.
+if(PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+  endif()
 endif()
 
+include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GaleDependencies)
+include(GaleLibrary)
 
-# Warnings apply to gale's own targets only.
+# Warnings (and sanitizer flags) apply to gale's own targets only: gale_library adds it to each
+# library's own link list, so it never reaches an installed or exported target.
 add_library(gale_warnings INTERFACE)
 target_compile_options(gale_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 if(GALE_SANITIZE)
@@ -45,7 +59,9 @@ add_subdirectory(backends)
 if(GALE_WITH_RENDER)
   add_subdirectory(render)
 endif()
-add_subdirectory(cli)
+if(GALE_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
 
 if(GALE_BUILD_TESTS)
   enable_testing()
@@ -56,4 +72,7 @@ if(GALE_FUZZ)
 endif()
 if(GALE_BUILD_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt")
   add_subdirectory(bench)
+endif()
+if(GALE_INSTALL)
+  include(GaleInstall)
 endif()

@@ -1,15 +1,12 @@
 # Engine adapters plus the registry, the only place that knows which ones were compiled.
-if(GALE_WITH_ODE)
-  add_subdirectory(ode)
-endif()
-if(GALE_WITH_BULLET)
-  add_subdirectory(bullet)
-endif()
+# ode/ and bullet/ are always entered: besides the adapters (GALE_WITH_ODE, GALE_WITH_BULLET)
+# they hold the header-only glue targets, which need no engine at gale's build time.
+add_subdirectory(ode)
+add_subdirectory(bullet)
 
 add_library(gale_backends registry.cpp)
-add_library(gale::backends ALIAS gale_backends)
-target_include_directories(gale_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gale_backends PUBLIC gale::core PRIVATE gale_warnings)
+gale_library(gale_backends backends)
+target_link_libraries(gale_backends PUBLIC gale::core)
 if(GALE_WITH_ODE)
   target_link_libraries(gale_backends PRIVATE gale::ode)
   target_compile_definitions(gale_backends PRIVATE GALE_HAVE_ODE=1)

@@ -1,12 +1,12 @@
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 #include <stdexcept>
 
 #if GALE_HAVE_ODE
-#include "ode/ode_backend.h"
+#include "gale/ode/ode_backend.h"
 #endif
 #if GALE_HAVE_BULLET
-#include "bullet/bullet_backend.h"
+#include "gale/bullet/bullet_backend.h"
 #endif
 
 namespace gale {

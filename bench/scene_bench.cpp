@@ -17,7 +17,7 @@
 #include "gale/core/simulation.h"
 #include "gale/loaders/scene_loader.h"
 #include "particle_scene.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 namespace gale::bench {
 namespace {

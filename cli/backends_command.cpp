@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 namespace gale::cli {
 

@@ -18,7 +18,7 @@
 #include "gale/core/simulation.h"
 #include "gale/loaders/scene_loader.h"
 #include "interrupt.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 #if GALE_HAVE_RENDER
 #include "gale/render/canvas.h"
 #include "render_options.h"

@@ -15,7 +15,7 @@
 #include "gale/core/trajectory.h"
 #include "gale/loaders/scene_loader.h"
 #include "interrupt.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 #if GALE_HAVE_RENDER
 #include "render_options.h"
 #endif

@@ -1,19 +1,39 @@
-# Turns the Debian system packages gale uses into imported targets.
-find_package(PkgConfig REQUIRED)
+# Turns the Debian system packages gale uses into imported targets. Only what the enabled parts
+# need is looked for, so a project embedding gale without its CLI, tests or benchmarks does not
+# need CLI11, GoogleTest or Google Benchmark.
+#
+# The pkg-config prefixes carry a GALE_ prefix (targets PkgConfig::GALE_ODE, ...): installed static
+# gale libraries name these targets as link-only dependencies, and galeConfig.cmake recreates them
+# in the consuming project, where the prefix keeps them apart from that project's own
+# PkgConfig::BULLET (which may be the single-precision Bullet) or PkgConfig::ODE.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# gale_pkg_dependency(<prefix> <module>): PkgConfig::<prefix> from pkg-config module <module>, and
+# the pair recorded in GALE_PKG_DEPENDENCIES for galeConfig.cmake to recreate in consumers.
+macro(gale_pkg_dependency prefix module)
+  pkg_check_modules(${prefix} REQUIRED IMPORTED_TARGET ${module})
+  list(APPEND GALE_PKG_DEPENDENCIES ${prefix} ${module})
+endmacro()
+
+set(GALE_PKG_DEPENDENCIES)
+if(GALE_WITH_ODE OR GALE_WITH_BULLET OR GALE_WITH_RENDER)
+  find_package(PkgConfig REQUIRED)
+endif()
 if(GALE_WITH_ODE)
-  pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+  gale_pkg_dependency(GALE_ODE ode)
 endif()
 if(GALE_WITH_BULLET)
   # Double precision Bullet; its .pc adds -DBT_USE_DOUBLE_PRECISION. Never mix with the float libs.
-  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+  gale_pkg_dependency(GALE_BULLET bullet-float64)
 endif()
 if(GALE_WITH_RENDER)
-  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+  gale_pkg_dependency(GALE_OSMESA osmesa)
+  gale_pkg_dependency(GALE_CAIRO cairo)
 endif()
-find_package(CLI11 REQUIRED)
+
+if(GALE_BUILD_CLI)
+  find_package(CLI11 REQUIRED)
+endif()
 if(GALE_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

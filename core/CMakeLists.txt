@@ -1,5 +1,5 @@
 add_library(gale_core
-  src/aero_model.cpp
+  src/aero_world.cpp
   src/atomic_file.cpp
   src/backend.cpp
   src/scene.cpp
@@ -14,6 +14,5 @@ add_library(gale_core
   src/wind_tunnel.cpp
   src/wind.cpp
 )
-add_library(gale::core ALIAS gale_core)
-target_include_directories(gale_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gale_core PUBLIC Eigen3::Eigen PRIVATE gale_warnings)
+gale_library(gale_core core)
+target_link_libraries(gale_core PUBLIC Eigen3::Eigen)

@@ -8,7 +8,6 @@ add_library(gale_render
   src/osmesa_renderer.cpp
   src/png.cpp
 )
-add_library(gale::render ALIAS gale_render)
-target_include_directories(gale_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+gale_library(gale_render render)
 # OSMesa alone provides the GL entry points: never link libGL as well.
-target_link_libraries(gale_render PUBLIC gale::core PRIVATE PkgConfig::OSMESA PkgConfig::CAIRO gale_warnings)
+target_link_libraries(gale_render PUBLIC gale::core PRIVATE PkgConfig::GALE_OSMESA PkgConfig::GALE_CAIRO)

@@ -11,7 +11,7 @@
 
 #include "cases.h"
 #include "contact_agreement.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 namespace gale {
 namespace {

@@ -20,7 +20,7 @@
 
 #include "gale/core/simulation.h"
 #include "gale/loaders/scene_loader.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 namespace gale {
 namespace {

@@ -23,7 +23,7 @@
 #include "cli_run.h"
 
 #include "gale/core/atomic_file.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 namespace {
 

@@ -15,7 +15,7 @@
 
 #include "cli_run.h"
 
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 namespace {
 

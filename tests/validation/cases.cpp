@@ -19,7 +19,7 @@
 #include "gale/core/fluid.h"
 #include "gale/core/simulation.h"
 #include "gale/loaders/scene_loader.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 namespace gale::validation {
 namespace {

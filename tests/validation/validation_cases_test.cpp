@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "cases.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 
 namespace gale::validation {
 namespace {

@@ -20,7 +20,7 @@
 
 #include "cases.h"
 #include "contact_agreement.h"
-#include "registry.h"
+#include "gale/backends/registry.h"
 #if GALE_HAVE_RENDER
 #include "gale/render/canvas.h"
 #endif
