@@ -1,5 +1,6 @@
-#include "bullet/bullet_backend.h"
+#include "gale/bullet/bullet_backend.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -80,7 +81,7 @@ class ExactDynamicsWorld final : public btDiscreteDynamicsWorld {
   }
 };
 
-// One gale body and the Bullet objects that make it up.
+// One gale body and the Bullet objects that make it up. No rigid body: the slot of a removed body.
 struct BodyRecord {
   std::unique_ptr<btCollisionShape> child;    // box, sphere or cylinder
   std::unique_ptr<btCompoundShape> compound;  // places `child` in the Bullet body frame
@@ -89,6 +90,13 @@ struct BodyRecord {
   Vec3 comOffset = Vec3::Zero();      // COM in the reference frame (m)
   bool isStatic = false;
   BodyState fixedState;  // the reported state of a static body
+};
+
+// One gale joint. No constraint: the slot of a removed joint.
+struct JointRecord {
+  std::unique_ptr<btTypedConstraint> constraint;
+  btRigidBody* first = nullptr;       // its dynamic body
+  btRigidBody* staticSide = nullptr;  // the static gale body it is linked to, if any
 };
 
 std::unique_ptr<btCollisionShape> makeShape(const Shape& shape) {
@@ -120,8 +128,8 @@ struct BulletBackend::Impl {
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<ExactDynamicsWorld> world;
 
-  std::vector<BodyRecord> bodies;
-  std::vector<std::unique_ptr<btTypedConstraint>> joints;
+  std::vector<BodyRecord> bodies;   // per gale body slot
+  std::vector<JointRecord> joints;  // per gale joint slot
   // The world side of hinge and fixed joints: a static body at the origin, never added to the
   // world. (Bullet's btTypedConstraint::getFixedBody() is one process-wide object whose list of
   // constraint references every world would then write to.)
@@ -145,20 +153,23 @@ struct BulletBackend::Impl {
   }
 
   // The world owns nothing: constraints, bodies, shapes, world, solver, broadphase, dispatcher,
-  // configuration, in that order.
+  // configuration, in that order. A game's objects still in the world are not deleted: its
+  // constraints on gale bodies are taken out of the world, and the world's destructor releases
+  // the broadphase handles of its remaining collision objects (which must still be alive).
   ~Impl() {
-    for (auto& joint : joints) world->removeConstraint(joint.get());
+    for (JointRecord& joint : joints) {
+      if (joint.constraint) world->removeConstraint(joint.constraint.get());
+    }
     joints.clear();
-    for (BodyRecord& body : bodies) world->removeRigidBody(body.rigid.get());
+    for (BodyRecord& body : bodies) {
+      if (!body.rigid) continue;
+      detachGameConstraints(*body.rigid);
+      world->removeRigidBody(body.rigid.get());
+    }
     if (groundBody) world->removeRigidBody(groundBody.get());
-    for (BodyRecord& body : bodies) body.rigid.reset();
+    bodies.clear();  // each record deletes its rigid body, then its shapes (member order)
     groundBody.reset();
     worldBody.reset();
-    for (BodyRecord& body : bodies) {
-      body.compound.reset();
-      body.child.reset();
-    }
-    bodies.clear();
     groundShape.reset();
     world.reset();
     solver.reset();
@@ -206,19 +217,56 @@ struct BulletBackend::Impl {
     return jb;
   }
 
-  // Adds a joint with the solver settings every joint gets; collisions between its two bodies
-  // are disabled, also when one of them is a static body.
-  JointId addJoint(std::unique_ptr<btTypedConstraint> joint, const JointBodies& jb) {
+  // Pairs (dynamic body, static gale body) linked by a joint, sorted, one entry per joint.
+  // Bullet disables a jointed pair's collisions through the constraint, which goes to worldBody
+  // when one side is static, so such pairs get each other's ignore-collision entry instead, set
+  // with the first joint of a pair and cleared with its last (one call each, whatever Bullet
+  // makes of repeated calls). All of a body's joints go before the body, so no entry outlives a
+  // body whose address a new one may get.
+  std::vector<std::pair<btRigidBody*, btRigidBody*>> staticLinks;
+
+  // Adds (linked) or removes one joint's entry for the pair.
+  void linkStatic(btRigidBody* first, btRigidBody* staticSide, bool linked) {
+    const std::pair link{first, staticSide};
+    const auto [from, to] = std::equal_range(staticLinks.begin(), staticLinks.end(), link);
+    const bool wasLinked = from != to;
+    if (linked) {
+      staticLinks.insert(to, link);
+    } else {
+      staticLinks.erase(from);
+    }
+    if (wasLinked == std::binary_search(staticLinks.begin(), staticLinks.end(), link)) return;
+    first->setIgnoreCollisionCheck(staticSide, linked);
+    staticSide->setIgnoreCollisionCheck(first, linked);
+  }
+
+  // Adds a joint with the solver settings every joint gets into gale joint `slot`; collisions
+  // between its two bodies are disabled, also when one of them is a static body.
+  void addJoint(std::unique_ptr<btTypedConstraint> joint, const JointBodies& jb,
+                std::uint32_t slot) {
     // Joint rows get their own iteration count (see doCreateBallJoint; contacts keep 10).
     joint->setOverrideNumSolverIterations(kJointSolverIterations);
-    if (jb.staticSide) {
-      jb.first->setIgnoreCollisionCheck(jb.staticSide, true);
-      jb.staticSide->setIgnoreCollisionCheck(jb.first, true);
-    }
+    if (jb.staticSide) linkStatic(jb.first, jb.staticSide, true);
     world->addConstraint(joint.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
-    const JointId id{static_cast<std::uint32_t>(joints.size())};
-    joints.push_back(std::move(joint));
-    return id;
+    Backend::storeAt(joints, slot, JointRecord{std::move(joint), jb.first, jb.staticSide});
+  }
+
+  void removeJoint(std::uint32_t slot) {
+    JointRecord& joint = joints[slot];
+    world->removeConstraint(joint.constraint.get());
+    if (joint.staticSide) linkStatic(joint.first, joint.staticSide, false);
+    joint = JointRecord{};
+  }
+
+  // Takes out of the world every constraint left on `body` (gale's are gone by now, so these are
+  // a game's), so the world never holds one on a deleted body. They stay the game's to delete.
+  // Constraints added without disabling collisions leave no reference on their bodies, so the
+  // world's whole list is searched.
+  void detachGameConstraints(btRigidBody& body) {
+    for (int i = world->getNumConstraints() - 1; i >= 0; --i) {
+      btTypedConstraint* c = world->getConstraint(i);
+      if (&c->getRigidBodyA() == &body || &c->getRigidBodyB() == &body) world->removeConstraint(c);
+    }
   }
 
   BodyState stateOf(const BodyRecord& body) const {
@@ -268,7 +316,7 @@ void BulletBackend::doSetGround(const GroundDesc& ground) {
   m.world->addRigidBody(m.groundBody.get());
 }
 
-BodyId BulletBackend::doCreateBody(const BodyDesc& desc) {
+void BulletBackend::doCreateBody(const BodyDesc& desc, std::uint32_t slot) {
   Impl& m = *impl_;
   BodyRecord body;
   body.isStatic = desc.isStatic;
@@ -322,13 +370,35 @@ BodyId BulletBackend::doCreateBody(const BodyDesc& desc) {
     body.rigid->setFlags(BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
   }
   m.world->addRigidBody(body.rigid.get());
-
-  const BodyId id{static_cast<std::uint32_t>(m.bodies.size())};
-  m.bodies.push_back(std::move(body));
-  return id;
+  storeAt(m.bodies, slot, std::move(body));
 }
 
-JointId BulletBackend::doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor) {
+void BulletBackend::doRemoveBody(std::uint32_t slot) {
+  Impl& m = *impl_;
+  BodyRecord& body = m.bodies[slot];
+  // Its gale joints are gone already (the base class removed them first).
+  m.detachGameConstraints(*body.rigid);
+  // Also drops its broadphase pairs and their contact manifolds.
+  m.world->removeRigidBody(body.rigid.get());
+  // Destroyed at the end of this scope in reverse member order: the rigid body, then its shapes.
+  const BodyRecord removed = std::exchange(body, BodyRecord{});
+}
+
+void BulletBackend::doSetBodyState(std::uint32_t slot, const BodyState& s) {
+  const BodyRecord& body = impl_->bodies[slot];
+  btRigidBody& rb = *body.rigid;
+  // The Bullet frame is the principal frame at the COM (see doCreateBody). This also sets the
+  // interpolation transform (unused: no motion state) and the world inertia tensor; the applied
+  // force and torque are left alone, so forces added for this step stay.
+  rb.setCenterOfMassTransform(makeTransform((s.orientation * body.principal).normalized(), s.com));
+  rb.setLinearVelocity(toBt(s.linearVelocity));
+  rb.setAngularVelocity(toBt(s.angularVelocity));
+  // The broadphase box follows now, not at the next step, for queries made before it.
+  impl_->world->updateSingleAabb(&rb);
+}
+
+void BulletBackend::doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
+                                      std::uint32_t slot) {
   Impl& m = *impl_;
   // The first body is dynamic; a null or static side is the world (worldBody).
   const Impl::JointBodies jb = m.jointBodies(a, b);
@@ -346,12 +416,12 @@ JointId BulletBackend::doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAn
   // step. Together: 0.3 mm and < 1 % for that ball; a rod double pendulum 1.0 mm instead of 3.4.
   // (kJointSolverIterations is set by addJoint.)
   joint->setParam(BT_CONSTRAINT_ERP, kJointErp);
-  return m.addJoint(std::move(joint), jb);
+  m.addJoint(std::move(joint), jb, slot);
 }
 
-JointId BulletBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
-                                          const Vec3& worldAxis,
-                                          std::optional<HingeLimits> limits) {
+void BulletBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
+                                       const Vec3& worldAxis, std::optional<HingeLimits> limits,
+                                       std::uint32_t slot) {
   Impl& m = *impl_;
   const Impl::JointBodies jb = m.jointBodies(a, b);
   // The angle. btHingeConstraint::getHingeAngle is atan2(yB . xA, yB . yA) over the two joint
@@ -385,10 +455,10 @@ JointId BulletBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldA
     hinge->setLimit(limits->lower, limits->upper, kHingeStopSoftness, kHingeStopBias,
                     kHingeStopRelaxation);
   }
-  return m.addJoint(std::move(hinge), jb);
+  m.addJoint(std::move(hinge), jb, slot);
 }
 
-JointId BulletBackend::doCreateFixedJoint(BodyId a, BodyId b) {
+void BulletBackend::doCreateFixedJoint(BodyId a, BodyId b, std::uint32_t slot) {
   Impl& m = *impl_;
   const Impl::JointBodies jb = m.jointBodies(a, b);
   // btFixedConstraint is a btGeneric6DofSpring2Constraint with all six axes locked (each a limit
@@ -413,8 +483,10 @@ JointId BulletBackend::doCreateFixedJoint(BodyId a, BodyId b) {
     fixed->setParam(BT_CONSTRAINT_STOP_ERP, kJointErp, axis);
     fixed->setParam(BT_CONSTRAINT_STOP_CFM, 0.0, axis);
   }
-  return m.addJoint(std::move(fixed), jb);
+  m.addJoint(std::move(fixed), jb, slot);
 }
+
+void BulletBackend::doRemoveJoint(std::uint32_t slot) { impl_->removeJoint(slot); }
 
 void BulletBackend::doAddForces(std::span<const AppliedForce> forces) {
   Impl& m = *impl_;
@@ -436,11 +508,23 @@ void BulletBackend::doStep(double dt) {
 }
 
 void BulletBackend::doReadStates(std::span<BodyState> out) const {
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = impl_->stateOf(impl_->bodies[i]);
+  const std::vector<BodyRecord>& bodies = impl_->bodies;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (bodies[i].rigid) out[i] = impl_->stateOf(bodies[i]);  // removed slots: the base class
+  }
 }
 
 BodyState BulletBackend::doState(BodyId body) const {
   return impl_->stateOf(impl_->bodies[body.index]);
+}
+
+// --- Native handles ----------------------------------------------------------------------------
+
+btDiscreteDynamicsWorld& BulletBackend::world() { return *impl_->world; }
+
+btRigidBody& BulletBackend::rigidBody(BodyId id) {
+  checkBody(id, "BulletBackend::rigidBody");
+  return *impl_->bodies[id.index].rigid;
 }
 
 }  // namespace gale

@@ -1,14 +1,15 @@
-#include <algorithm>
-#include "ode/ode_backend.h"
+#include "gale/ode/ode_backend.h"
 
 #include <ode/ode.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -167,15 +168,26 @@ struct JointBodies {
 
 }  // namespace
 
+// The native handle types the header declares without ODE's headers must be ODE's own.
+static_assert(std::is_same_v<dWorldID, dxWorld*> && std::is_same_v<dSpaceID, dxSpace*> &&
+              std::is_same_v<dBodyID, dxBody*> && std::is_same_v<dGeomID, dxGeom*>);
+
 // ---------------------------------------------------------------------------------------------
 
 struct OdeBackend::Impl {
   /// One gale body: a dynamic ODE body whose origin is the COM, or a static geom without body.
   struct Body {
-    dBodyID body = nullptr;    ///< Null for static bodies.
-    dGeomID geom = nullptr;
-    Vec3 comOffset;            ///< COM in the reference frame (m).
-    BodyState fixedState;      ///< State of a static body (never changes).
+    dBodyID body = nullptr;         ///< Null for static bodies.
+    dGeomID geom = nullptr;         ///< Null: the slot of a removed body.
+    Vec3 comOffset = Vec3::Zero();  ///< COM in the reference frame (m).
+    BodyState fixedState;           ///< State of a static body (never changes).
+  };
+
+  /// One gale joint. Null joint: the slot of a removed joint.
+  struct Joint {
+    dJointID joint = nullptr;
+    dBodyID body = nullptr;        ///< ODE's first body (a dynamic one).
+    dGeomID staticGeom = nullptr;  ///< The static side's geom, when one side is a static body.
   };
 
   // Declared first so it is destroyed last, after every ODE object below.
@@ -185,9 +197,9 @@ struct OdeBackend::Impl {
   dJointGroupID contacts = nullptr;
   dGeomID ground = nullptr;
   Surface groundSurface{0.5, 0.0};
-  std::vector<Body> bodies;
-  std::vector<dJointID> joints;  // Owned by the world; kept to count ids.
-  int stepContacts = 0;          // Contact joints made for the current step.
+  std::vector<Body> bodies;   // Per gale body slot.
+  std::vector<Joint> joints;  // Per gale joint slot; the joints are owned by the world.
+  int stepContacts = 0;       // Contact joints made for the current step.
 
   Impl() {
     ensureThreadData();
@@ -214,7 +226,8 @@ struct OdeBackend::Impl {
 
   ~Impl() {
     // Contact joints first (they reference bodies), then the space with every geom in it
-    // (cleanup mode is on by default), then the world with its bodies and joints.
+    // (cleanup mode is on by default), then the world with its bodies and joints. Whatever a
+    // game added to the space or the world goes with them (see the class comment).
     ensureThreadData();
     if (contacts) dJointGroupDestroy(contacts);
     if (space) dSpaceDestroy(space);
@@ -241,14 +254,28 @@ struct OdeBackend::Impl {
   }
 
   // ODE joins a body to a static one by joining it to the world, so dAreConnected cannot tell
-  // that the two are linked: such pairs are kept here (sorted) and skipped in collidePair.
+  // that the two are linked: such pairs are kept here, sorted, one entry per joint (a pair
+  // linked twice stays linked when one of its joints is removed), and skipped in collidePair.
+  // Every entry goes before its body or geom is destroyed (their joints are removed first), so
+  // an address ODE hands out again for a new body or geom is never found here by mistake.
   std::vector<std::pair<dBodyID, dGeomID>> staticLinks;
 
-  void noteJoint(const JointBodies& jb) {
+  /// Records the joint just created in `j` for gale joint `slot`.
+  void noteJoint(std::uint32_t slot, dJointID j, const JointBodies& jb) {
+    Backend::storeAt(joints, slot, Joint{j, jb.first, jb.staticGeom});
     if (!jb.staticGeom) return;
     const std::pair<dBodyID, dGeomID> link{jb.first, jb.staticGeom};
-    const auto at = std::lower_bound(staticLinks.begin(), staticLinks.end(), link);
-    if (at == staticLinks.end() || *at != link) staticLinks.insert(at, link);
+    staticLinks.insert(std::upper_bound(staticLinks.begin(), staticLinks.end(), link), link);
+  }
+
+  void removeJoint(std::uint32_t slot) {
+    Joint& j = joints[slot];
+    dJointDestroy(j.joint);
+    if (j.staticGeom) {
+      const std::pair<dBodyID, dGeomID> link{j.body, j.staticGeom};
+      staticLinks.erase(std::lower_bound(staticLinks.begin(), staticLinks.end(), link));
+    }
+    j = Joint{};
   }
 
   bool linkedToStatic(dBodyID body, dGeomID staticGeom) const {
@@ -272,6 +299,13 @@ struct OdeBackend::Impl {
   }
 
   void collidePair(dGeomID g1, dGeomID g2) {
+    // A game may put a space of its own into ours: its geoms collide with everything outside
+    // it (ODE's idiom, recursing through nested spaces), not with each other (that is the game's
+    // own business, as it is ODE's default for a space's contents).
+    if (dGeomIsSpace(g1) || dGeomIsSpace(g2)) {
+      dSpaceCollide2(g1, g2, this, &Impl::nearCallback);
+      return;
+    }
     dBodyID b1 = dGeomGetBody(g1);
     dBodyID b2 = dGeomGetBody(g2);
     if (!b1 && !b2) return;  // Static-static (ground included): nothing can move.
@@ -287,7 +321,8 @@ struct OdeBackend::Impl {
     if (n <= 0) return;
 
     // Bodies have no surface of their own yet: every contact takes the ground's friction and
-    // restitution (0.5 and 0 without a ground), the same rule as the Bullet adapter.
+    // restitution (0.5 and 0 without a ground), the same rule as the Bullet adapter. Geom data
+    // is never read, so a game's geoms without a gale record follow the same rule.
     const Surface surface = groundSurface;
     for (int i = 0; i < n; ++i) {
       dSurfaceParameters& s = contact[i].surface;
@@ -336,7 +371,7 @@ void OdeBackend::doSetGround(const GroundDesc& ground) {
   impl_->groundSurface = Surface{ground.friction, ground.restitution};
 }
 
-BodyId OdeBackend::doCreateBody(const BodyDesc& d) {
+void OdeBackend::doCreateBody(const BodyDesc& d, std::uint32_t slot) {
   ensureThreadData();
   Impl& m = *impl_;
   Impl::Body rec;
@@ -388,11 +423,34 @@ BodyId OdeBackend::doCreateBody(const BodyDesc& d) {
   }
 
   dSpaceAdd(m.space, rec.geom);
-  m.bodies.push_back(rec);
-  return BodyId{static_cast<std::uint32_t>(m.bodies.size() - 1)};
+  storeAt(m.bodies, slot, rec);
 }
 
-JointId OdeBackend::doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor) {
+void OdeBackend::doRemoveBody(std::uint32_t slot) {
+  ensureThreadData();
+  Impl::Body& rec = impl_->bodies[slot];
+  // Its gale joints are gone already; a game's joints on it are left attached to nothing
+  // (ODE's rule for dBodyDestroy), still the game's to destroy. No contact joint exists between
+  // steps (the group is emptied after each).
+  dGeomDestroy(rec.geom);  // Also takes it out of the space.
+  if (rec.body) dBodyDestroy(rec.body);
+  rec = Impl::Body{};
+}
+
+void OdeBackend::doSetBodyState(std::uint32_t slot, const BodyState& s) {
+  // The ODE body origin is the COM and its axes are the reference frame's.
+  dBodyID body = impl_->bodies[slot].body;
+  dBodySetPosition(body, s.com.x(), s.com.y(), s.com.z());
+  dQuaternion q;
+  toOde(s.orientation, q);
+  dBodySetQuaternion(body, q);
+  dBodySetLinearVel(body, s.linearVelocity.x(), s.linearVelocity.y(), s.linearVelocity.z());
+  dBodySetAngularVel(body, s.angularVelocity.x(), s.angularVelocity.y(), s.angularVelocity.z());
+  // The force and torque accumulators are left alone: forces added for this step stay.
+}
+
+void OdeBackend::doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
+                                   std::uint32_t slot) {
   ensureThreadData();
   Impl& m = *impl_;
   const JointBodies jb = m.jointBodies(a, b);
@@ -400,13 +458,12 @@ JointId OdeBackend::doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAncho
   dJointID j = dJointCreateBall(m.world, nullptr);
   dJointAttach(j, jb.first, jb.second);
   dJointSetBallAnchor(j, worldAnchor.x(), worldAnchor.y(), worldAnchor.z());
-  m.noteJoint(jb);
-  m.joints.push_back(j);
-  return JointId{static_cast<std::uint32_t>(m.joints.size() - 1)};
+  m.noteJoint(slot, j, jb);
 }
 
-JointId OdeBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
-                                       const Vec3& worldAxis, std::optional<HingeLimits> limits) {
+void OdeBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
+                                    const Vec3& worldAxis, std::optional<HingeLimits> limits,
+                                    std::uint32_t slot) {
   ensureThreadData();
   Impl& m = *impl_;
   const JointBodies jb = m.jointBodies(a, b);
@@ -425,7 +482,7 @@ JointId OdeBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnch
   dJointAttach(j, jb.first, jb.second);
   dJointSetHingeAnchor(j, worldAnchor.x(), worldAnchor.y(), worldAnchor.z());
   dJointSetHingeAxis(j, axis.x(), axis.y(), axis.z());
-  m.noteJoint(jb);
+  m.noteJoint(slot, j, jb);
   if (limits) {
     // Lo before Hi: ODE ignores stops while lo > hi, and hi starts at +infinity.
     dJointSetHingeParam(j, dParamLoStop, limits->lower);
@@ -435,11 +492,9 @@ JointId OdeBackend::doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnch
     dJointSetHingeParam(j, dParamStopERP, kHingeStopErp);
     dJointSetHingeParam(j, dParamStopCFM, kWorldCfm);
   }
-  m.joints.push_back(j);
-  return JointId{static_cast<std::uint32_t>(m.joints.size() - 1)};
 }
 
-JointId OdeBackend::doCreateFixedJoint(BodyId a, BodyId b) {
+void OdeBackend::doCreateFixedJoint(BodyId a, BodyId b, std::uint32_t slot) {
   ensureThreadData();
   Impl& m = *impl_;
   const JointBodies jb = m.jointBodies(a, b);
@@ -448,12 +503,15 @@ JointId OdeBackend::doCreateFixedJoint(BodyId a, BodyId b) {
   dJointID j = dJointCreateFixed(m.world, nullptr);
   dJointAttach(j, jb.first, jb.second);
   dJointSetFixed(j);
-  m.noteJoint(jb);
+  m.noteJoint(slot, j, jb);
   // The fixed joint has its own ERP and CFM (copied from the world at creation): set explicitly.
   dJointSetFixedParam(j, dParamERP, kWorldErp);
   dJointSetFixedParam(j, dParamCFM, kWorldCfm);
-  m.joints.push_back(j);
-  return JointId{static_cast<std::uint32_t>(m.joints.size() - 1)};
+}
+
+void OdeBackend::doRemoveJoint(std::uint32_t slot) {
+  ensureThreadData();
+  impl_->removeJoint(slot);
 }
 
 void OdeBackend::doAddForces(std::span<const AppliedForce> forces) {
@@ -487,11 +545,29 @@ void OdeBackend::doStep(double dt) {
 
 void OdeBackend::doReadStates(std::span<BodyState> out) const {
   const std::vector<Impl::Body>& bodies = impl_->bodies;
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = impl_->stateOf(bodies[i]);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (bodies[i].geom) out[i] = impl_->stateOf(bodies[i]);  // Removed slots: the base class.
+  }
 }
 
 BodyState OdeBackend::doState(BodyId body) const {
   return impl_->stateOf(impl_->bodies[body.index]);
+}
+
+// --- Native handles ----------------------------------------------------------------------------
+
+dxWorld* OdeBackend::world() { return impl_->world; }
+
+dxSpace* OdeBackend::space() { return impl_->space; }
+
+dxBody* OdeBackend::body(BodyId id) {
+  checkBody(id, "OdeBackend::body");
+  return impl_->bodies[id.index].body;
+}
+
+dxGeom* OdeBackend::geom(BodyId id) {
+  checkBody(id, "OdeBackend::geom");
+  return impl_->bodies[id.index].geom;
 }
 
 }  // namespace gale

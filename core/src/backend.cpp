@@ -1,9 +1,12 @@
 #include "gale/core/backend.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -40,6 +43,16 @@ void validateShape(const Shape& s) {
   }
 }
 
+// For an id whose slot exists but does not hold it. A free slot's generation is one past that
+// of the body (or joint) last removed from it, so a lower generation was removed.
+[[noreturn]] void failStale(const char* what, const char* kind, std::uint32_t index,
+                            std::uint32_t generation, std::uint32_t slotGeneration, bool live) {
+  const std::string which = std::string(what) + ": " + kind + " " + std::to_string(index);
+  if (!live && generation < slotGeneration) fail(which + " was removed");
+  fail(which + ": stale id (generation " + std::to_string(generation) + "; the slot is at " +
+       std::to_string(slotGeneration) + (live ? ")" : ", free)"));
+}
+
 }  // namespace
 
 void Backend::setGravity(const Vec3& gravity) {
@@ -74,19 +87,71 @@ BodyId Backend::createBody(const BodyDesc& d) {
     Eigen::SelfAdjointEigenSolver<Mat3> eig(d.inertia, Eigen::EigenvaluesOnly);
     if (!(eig.eigenvalues().minCoeff() > 0.0)) fail("inertia must be positive definite");
   }
-  const BodyId id = doCreateBody(d);
-  if (id.index != bodyCount_) throw std::logic_error("backend returned a non-consecutive body id");
-  ++bodyCount_;
-  isStatic_.push_back(d.isStatic);
-  return id;
+  const std::uint32_t slot = nextBodySlot();
+  doCreateBody(d, slot);
+  // Bookkeeping only after the adapter succeeded, so a throwing adapter leaves no half body.
+  if (slot == bodySlots_.size()) {
+    bodySlots_.emplace_back();
+    comOffsets_.emplace_back();
+    bodyJoints_.emplace_back();
+  } else {
+    freeBodies_.pop_back();
+  }
+  BodySlot& s = bodySlots_[slot];
+  s.live = true;
+  s.isStatic = d.isStatic;
+  comOffsets_[slot] = d.comOffset;
+  ++liveBodies_;
+  return BodyId{slot, s.generation};
+}
+
+void Backend::removeBody(BodyId body) {
+  checkBody(body, "removeBody");
+  const std::uint32_t slot = body.index;
+  // The joints first (the adapters' doRemoveBody relies on it). removeJointSlot edits this
+  // body's list, so walk a copy.
+  const std::vector<std::uint32_t> joints = bodyJoints_[slot];
+  for (const std::uint32_t j : joints) removeJointSlot(j);
+  doRemoveBody(slot);
+  BodySlot& s = bodySlots_[slot];
+  s.live = false;
+  ++s.generation;
+  freeBodies_.push_back(slot);
+  --liveBodies_;
+}
+
+void Backend::setBodyState(BodyId body, const BodyState& state) {
+  checkBody(body, "setBodyState");
+  if (bodySlots_[body.index].isStatic)
+    fail("setBodyState: body " + std::to_string(body.index) + " is static");
+  requireFinite(state.position, "position");
+  requireFinite(state.linearVelocity, "linear velocity");
+  requireFinite(state.angularVelocity, "angular velocity");
+  if (!state.orientation.coeffs().allFinite() || std::abs(state.orientation.norm() - 1.0) > 1e-6)
+    fail("body orientation must be a unit quaternion");
+  BodyState s = state;
+  s.orientation.normalize();
+  s.com = s.position + s.orientation * comOffsets_[body.index];
+  doSetBodyState(body.index, s);
+}
+
+bool Backend::isLive(BodyId body) const {
+  if (!body.valid() || body.index >= bodySlots_.size()) return false;
+  const BodySlot& s = bodySlots_[body.index];
+  return s.live && s.generation == body.generation;
+}
+
+BodyId Backend::bodyId(std::uint32_t slot) const {
+  if (slot >= bodySlots_.size()) fail("bodyId: no body slot " + std::to_string(slot));
+  const BodySlot& s = bodySlots_[slot];
+  return s.live ? BodyId{slot, s.generation} : BodyId{};
 }
 
 JointId Backend::createBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor) {
   checkJointBodies(a, b);
   requireFinite(worldAnchor, "joint anchor");
-  const JointId id = doCreateBallJoint(a, b, worldAnchor);
-  ++jointCount_;
-  return id;
+  doCreateBallJoint(a, b, worldAnchor, nextJointSlot());
+  return commitJoint(a, b);
 }
 
 JointId Backend::createHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
@@ -109,27 +174,42 @@ JointId Backend::createHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
   }
   if (!capabilities().hingeJoints)
     fail("the " + std::string(name()) + " backend does not support hinge joints");
-  const JointId id = doCreateHingeJoint(a, b, worldAnchor, axis, limits);
-  ++jointCount_;
-  return id;
+  doCreateHingeJoint(a, b, worldAnchor, axis, limits, nextJointSlot());
+  return commitJoint(a, b);
 }
 
 JointId Backend::createFixedJoint(BodyId a, BodyId b) {
   checkJointBodies(a, b);
   if (!capabilities().fixedJoints)
     fail("the " + std::string(name()) + " backend does not support fixed joints");
-  const JointId id = doCreateFixedJoint(a, b);
-  ++jointCount_;
-  return id;
+  doCreateFixedJoint(a, b, nextJointSlot());
+  return commitJoint(a, b);
 }
 
-JointId Backend::doCreateHingeJoint(BodyId, BodyId, const Vec3&, const Vec3&,
-                                    std::optional<HingeLimits>) {
+void Backend::doCreateHingeJoint(BodyId, BodyId, const Vec3&, const Vec3&,
+                                 std::optional<HingeLimits>, std::uint32_t) {
   throw std::logic_error("backend claims hinge joints but does not implement them");
 }
 
-JointId Backend::doCreateFixedJoint(BodyId, BodyId) {
+void Backend::doCreateFixedJoint(BodyId, BodyId, std::uint32_t) {
   throw std::logic_error("backend claims fixed joints but does not implement them");
+}
+
+void Backend::removeJoint(JointId joint) {
+  checkJoint(joint, "removeJoint");
+  removeJointSlot(joint.index);
+}
+
+bool Backend::isLive(JointId joint) const {
+  if (!joint.valid() || joint.index >= jointSlots_.size()) return false;
+  const JointSlot& s = jointSlots_[joint.index];
+  return s.live && s.generation == joint.generation;
+}
+
+JointId Backend::jointId(std::uint32_t slot) const {
+  if (slot >= jointSlots_.size()) fail("jointId: no joint slot " + std::to_string(slot));
+  const JointSlot& s = jointSlots_[slot];
+  return s.live ? JointId{slot, s.generation} : JointId{};
 }
 
 void Backend::addForceAtPoint(BodyId body, const Vec3& force, const Vec3& worldPoint) {
@@ -157,21 +237,77 @@ BodyState Backend::state(BodyId body) const {
 }
 
 void Backend::readStates(std::span<BodyState> out) const {
-  if (out.size() != bodyCount_) fail("readStates needs exactly one slot per body");
+  if (out.size() != bodySlots_.size()) fail("readStates needs exactly one slot per body");
   doReadStates(out);
+  for (const std::uint32_t slot : freeBodies_) out[slot] = BodyState{};
 }
 
 void Backend::checkBody(BodyId body, const char* what) const {
-  if (!body.valid() || body.index >= bodyCount_)
+  if (!body.valid() || body.index >= bodySlots_.size())
     fail(std::string(what) + ": no body with id " + std::to_string(body.index));
+  const BodySlot& s = bodySlots_[body.index];
+  if (s.live && s.generation == body.generation) return;
+  failStale(what, "body", body.index, body.generation, s.generation, s.live);
+}
+
+void Backend::checkJoint(JointId joint, const char* what) const {
+  if (!joint.valid() || joint.index >= jointSlots_.size())
+    fail(std::string(what) + ": no joint with id " + std::to_string(joint.index));
+  const JointSlot& s = jointSlots_[joint.index];
+  if (s.live && s.generation == joint.generation) return;
+  failStale(what, "joint", joint.index, joint.generation, s.generation, s.live);
 }
 
 void Backend::checkJointBodies(BodyId a, BodyId b) const {
   checkBody(a, "joint body 1");
   if (b.valid()) checkBody(b, "joint body 2");
   if (a == b) fail("a joint needs two different bodies");
-  if (isStatic_[a.index] && (!b.valid() || isStatic_[b.index]))
+  if (bodySlots_[a.index].isStatic && (!b.valid() || bodySlots_[b.index].isStatic))
     fail("a joint needs at least one dynamic body");
+}
+
+std::uint32_t Backend::nextBodySlot() const {
+  if (!freeBodies_.empty()) return freeBodies_.back();
+  if (bodySlots_.size() >= BodyId::kNull) fail("too many bodies");
+  return static_cast<std::uint32_t>(bodySlots_.size());
+}
+
+std::uint32_t Backend::nextJointSlot() const {
+  if (!freeJoints_.empty()) return freeJoints_.back();
+  if (jointSlots_.size() >= JointId::kNull) fail("too many joints");
+  return static_cast<std::uint32_t>(jointSlots_.size());
+}
+
+JointId Backend::commitJoint(BodyId a, BodyId b) {
+  const std::uint32_t slot = nextJointSlot();
+  if (slot == jointSlots_.size()) {
+    jointSlots_.emplace_back();
+  } else {
+    freeJoints_.pop_back();
+  }
+  JointSlot& s = jointSlots_[slot];
+  s.live = true;
+  s.bodyA = a.index;
+  s.bodyB = b.index;  // kNull for the world
+  bodyJoints_[a.index].push_back(slot);
+  if (b.valid()) bodyJoints_[b.index].push_back(slot);
+  ++liveJoints_;
+  return JointId{slot, s.generation};
+}
+
+void Backend::removeJointSlot(std::uint32_t slot) {
+  doRemoveJoint(slot);
+  JointSlot& s = jointSlots_[slot];
+  for (const std::uint32_t body : {s.bodyA, s.bodyB}) {
+    if (body == BodyId::kNull) continue;
+    std::vector<std::uint32_t>& list = bodyJoints_[body];
+    list.erase(std::find(list.begin(), list.end(), slot));
+  }
+  s.live = false;
+  ++s.generation;
+  s.bodyA = s.bodyB = BodyId::kNull;
+  freeJoints_.push_back(slot);
+  --liveJoints_;
 }
 
 }  // namespace gale

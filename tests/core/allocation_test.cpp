@@ -44,12 +44,15 @@ class StillBackend final : public Backend {
   BackendCapabilities doCapabilities() const override { return {}; }
   void doSetGravity(const Vec3&) override {}
   void doSetGround(const GroundDesc&) override {}
-  BodyId doCreateBody(const BodyDesc& d) override {
-    states.push_back({d.position, d.orientation, d.position + d.orientation * d.comOffset,
+  void doCreateBody(const BodyDesc& d, std::uint32_t slot) override {
+    storeAt(states, slot,
+            BodyState{d.position, d.orientation, d.position + d.orientation * d.comOffset,
                       d.linearVelocity, d.angularVelocity});
-    return BodyId{static_cast<std::uint32_t>(states.size() - 1)};
   }
-  JointId doCreateBallJoint(BodyId, BodyId, const Vec3&) override { return JointId{0}; }
+  void doRemoveBody(std::uint32_t) override {}
+  void doSetBodyState(std::uint32_t slot, const BodyState& s) override { states[slot] = s; }
+  void doCreateBallJoint(BodyId, BodyId, const Vec3&, std::uint32_t) override {}
+  void doRemoveJoint(std::uint32_t) override {}
   void doAddForces(std::span<const AppliedForce>) override {}
   void doStep(double) override {}
   BodyState doState(BodyId id) const override { return states[id.index]; }

@@ -22,11 +22,17 @@ class RecordingBackend final : public Backend {
   BackendCapabilities doCapabilities() const override { return {}; }
   void doSetGravity(const Vec3&) override {}
   void doSetGround(const GroundDesc&) override {}
-  BodyId doCreateBody(const BodyDesc& d) override {
-    bodies.push_back(d);
-    return BodyId{static_cast<std::uint32_t>(bodies.size() - 1)};
+  void doCreateBody(const BodyDesc& d, std::uint32_t slot) override { storeAt(bodies, slot, d); }
+  void doRemoveBody(std::uint32_t) override {}
+  void doSetBodyState(std::uint32_t slot, const BodyState& s) override {
+    BodyDesc& d = bodies[slot];
+    d.position = s.position;
+    d.orientation = s.orientation;
+    d.linearVelocity = s.linearVelocity;
+    d.angularVelocity = s.angularVelocity;
   }
-  JointId doCreateBallJoint(BodyId, BodyId, const Vec3&) override { return JointId{0}; }
+  void doCreateBallJoint(BodyId, BodyId, const Vec3&, std::uint32_t) override {}
+  void doRemoveJoint(std::uint32_t) override {}
   void doAddForces(std::span<const AppliedForce> f) override {
     forces.insert(forces.end(), f.begin(), f.end());
   }

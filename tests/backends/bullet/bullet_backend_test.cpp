@@ -1,13 +1,16 @@
 // Adapter-specific tests of the Bullet backend, with analytic references where there are any.
 
-#include "bullet/bullet_backend.h"
+#include "gale/bullet/bullet_backend.h"
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
+#include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
 #include "gale/core/backend.h"
@@ -684,6 +687,109 @@ TEST(BulletBackend, HingeStopReturnsAtMostFivePercentOfTheImpactSpeed) {
     EXPECT_LT(after * spin, 0.0) << "spin " << spin << ": not sent back";
     EXPECT_LE(std::abs(after), 0.05 * std::abs(spin)) << "spin " << spin;
   }
+}
+
+// --- Native handles and game objects -----------------------------------------------------------
+
+Vec3 fromBt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+// A game's own ball: its shape and rigid body, never deactivated, at `position` (m).
+struct GameBall {
+  btSphereShape shape;
+  std::unique_ptr<btRigidBody> body;
+  GameBall(double mass, double radius, const Vec3& position) : shape(radius) {
+    btVector3 inertia(0, 0, 0);
+    shape.calculateLocalInertia(mass, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, &shape, inertia);
+    info.m_startWorldTransform.setOrigin(btVector3(position.x(), position.y(), position.z()));
+    body = std::make_unique<btRigidBody>(info);
+    body->setActivationState(DISABLE_DEACTIVATION);
+  }
+};
+
+TEST(BulletBackend, NativeHandlesAreTheLiveWorld) {
+  BulletBackend bullet;
+  const BodyId ball = bullet.createBody(solid(sphereShape(0.1), 1.0, Vec3(0, 0, 10)));
+  BodyDesc d = solid(boxShape(Vec3(0.2, 0.3, 0.4)), 2.0, Vec3(5, 0, 10));
+  d.inertia = fullInertia();
+  d.comOffset = Vec3(0.05, 0.0, -0.1);
+  d.orientation = someOrientation();
+  const BodyId box = bullet.createBody(d);
+  BodyDesc wall = solid(boxShape(Vec3(1, 1, 1)), 1.0, Vec3(50, 0, 0));
+  wall.isStatic = true;
+  const BodyId w = bullet.createBody(wall);
+  EXPECT_EQ(bullet.world().getNumCollisionObjects(), 3);
+  // The rigid body sits at the COM, turned into the principal axes: R_body = R_ref * R_p, and
+  // R_p^T I R_p is diagonal with the local inertia on its diagonal.
+  const btRigidBody& rb = bullet.rigidBody(box);
+  EXPECT_TRUE(rb.isInWorld());
+  expectVecNear(fromBt(rb.getCenterOfMassPosition()), bullet.state(box).com, 1e-12, "COM");
+  btQuaternion basis;
+  rb.getCenterOfMassTransform().getBasis().getRotation(basis);
+  const Mat3 rp = (d.orientation.conjugate() * Quat(basis.w(), basis.x(), basis.y(), basis.z()))
+                      .toRotationMatrix();
+  const Mat3 diagonal = rp.transpose() * d.inertia * rp;
+  const Vec3 moments = Vec3(1.0, 1.0, 1.0).cwiseQuotient(fromBt(rb.getInvInertiaDiagLocal()));
+  EXPECT_LT((diagonal - Mat3(moments.asDiagonal())).norm(), 1e-12);
+  EXPECT_EQ(bullet.rigidBody(w).getInvMass(), 0.0);
+  // A game ball far from gale's falls like any Bullet body, and gale's ball moves exactly as in
+  // a world without it.
+  GameBall game(2.0, 0.2, Vec3(0, 20, 10));
+  bullet.world().addRigidBody(game.body.get());
+  BulletBackend alone;
+  const BodyId aloneBall = alone.createBody(solid(sphereShape(0.1), 1.0, Vec3(0, 0, 10)));
+  for (int i = 0; i < 100; ++i) {
+    bullet.step(0.01);
+    alone.step(0.01);
+  }
+  EXPECT_NEAR(game.body->getLinearVelocity().z(), -kG * 1.0, 1e-9);
+  EXPECT_EQ(bullet.state(ball).com, alone.state(aloneBall).com);
+  EXPECT_EQ(bullet.state(ball).linearVelocity, alone.state(aloneBall).linearVelocity);
+  bullet.removeBody(ball);
+  EXPECT_THROW(bullet.rigidBody(ball), std::invalid_argument);
+  EXPECT_EQ(bullet.world().getNumCollisionObjects(), 3);  // box, wall, the game's ball
+  // The game's rule: its objects leave the world before they are deleted (here, before the
+  // backend, which they do not outlive).
+  bullet.world().removeRigidBody(game.body.get());
+}
+
+TEST(BulletBackend, GameObjectsMayOutliveTheBackend) {
+  // The game's balls are declared first, so they outlive the backend, and are still in its world
+  // when it goes: the backend must neither delete nor touch them afterwards (the sanitizer build
+  // checks). One rests on a static gale block; the other hangs from a gale ball by a game
+  // constraint, which removing the gale ball takes out of the world (without deleting it), so
+  // the game ball then falls freely: v = v0 - g t exactly.
+  GameBall resting(1.0, 0.1, Vec3(0, 0, 0.5));
+  GameBall hanging(1.0, 0.1, Vec3(3, 0, 4));
+  std::unique_ptr<btPoint2PointConstraint> rope;
+  {
+    BulletBackend bullet;
+    BodyDesc block = solid(boxShape(Vec3(1, 1, 0.2)), 1.0, Vec3::Zero());
+    block.isStatic = true;
+    bullet.createBody(block);
+    const BodyId top = bullet.createBody(solid(sphereShape(0.1), 1.0, Vec3(3, 0, 5)));
+    bullet.createBallJoint(top, BodyId{}, Vec3(3, 0, 5.5));
+    btDiscreteDynamicsWorld& world = bullet.world();
+    world.addRigidBody(resting.body.get());
+    world.addRigidBody(hanging.body.get());
+    rope = std::make_unique<btPoint2PointConstraint>(*hanging.body, bullet.rigidBody(top),
+                                                     btVector3(0, 0, 0.5), btVector3(0, 0, -0.5));
+    world.addConstraint(rope.get(), /*disableCollisionsBetweenLinkedBodies=*/true);
+    for (int i = 0; i < 120; ++i) bullet.step(1.0 / 120.0);
+    EXPECT_NEAR(resting.body->getCenterOfMassPosition().z(), 0.2, 2e-3);  // on the block's top
+    EXPECT_LT(fromBt(resting.body->getLinearVelocity()).norm(), 0.05);
+    EXPECT_NEAR(hanging.body->getCenterOfMassPosition().z(), 4.0, 1e-3);  // held by the rope
+    EXPECT_EQ(world.getNumConstraints(), 2);
+    bullet.removeBody(top);
+    EXPECT_EQ(world.getNumConstraints(), 0);
+    EXPECT_EQ(hanging.body->getNumConstraintRefs(), 0);
+    const double v0 = hanging.body->getLinearVelocity().z();
+    for (int i = 0; i < 50; ++i) bullet.step(0.01);
+    EXPECT_NEAR(hanging.body->getLinearVelocity().z(), v0 - kG * 0.5, 1e-9);
+  }
+  // The world is gone; the game's objects are intact and only the game's to delete.
+  EXPECT_EQ(resting.body->getBroadphaseHandle(), nullptr);
+  EXPECT_NEAR(resting.body->getCenterOfMassPosition().z(), 0.2, 2e-3);
 }
 
 }  // namespace

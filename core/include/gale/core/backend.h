@@ -7,12 +7,15 @@
 /// SI: positions in m, velocities in m/s and rad/s, forces in N, masses in kg, inertia in kg m^2.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "gale/core/body_state.h"
 #include "gale/core/ids.h"
 #include "gale/core/math.h"
 #include "gale/core/shape.h"
@@ -37,27 +40,11 @@ struct BodyDesc {
   bool isStatic = false;                    ///< Never moves; collides only.
 };
 
-/// Read-back state of one body, all world frame.
-struct BodyState {
-  Vec3 position = Vec3::Zero();         ///< Reference-frame origin (m).
-  Quat orientation = Quat::Identity();  ///< Reference-frame orientation.
-  Vec3 com = Vec3::Zero();              ///< Centre of mass (m).
-  Vec3 linearVelocity = Vec3::Zero();   ///< COM velocity (m/s).
-  Vec3 angularVelocity = Vec3::Zero();  ///< Angular velocity (rad/s).
-};
-
 /// A horizontal ground plane z = height with contact properties.
 struct GroundDesc {
   double height = 0.0;       ///< m.
   double friction = 0.5;     ///< Coulomb friction coefficient (dimensionless, >= 0).
   double restitution = 0.0;  ///< Coefficient of restitution (dimensionless, 0..1).
-};
-
-/// A force (N) applied at a world point (m) during the next step only.
-struct AppliedForce {
-  BodyId body;                ///< The body pushed (a static body ignores it).
-  Vec3 force = Vec3::Zero();  ///< World force (N).
-  Vec3 point = Vec3::Zero();  ///< World point of application (m).
 };
 
 /// Stops of a hinge joint: its angle stays within [lower, upper] (rad).
@@ -82,6 +69,15 @@ struct BackendCapabilities {
 };
 
 /// A physics engine adapter. Not copyable; owns its engine world.
+///
+/// Bodies and joints live in *slots*. createBody fills the most recently freed slot (the slot of
+/// the last body removed and not yet refilled) or, with none free, appends slot bodyCount(); it
+/// returns {slot, generation}. removeBody frees the slot and bumps its generation, so the old id
+/// is stale from then on: every method taking an id throws std::invalid_argument for a stale id
+/// ("body 3 was removed" while the slot is free, "stale id" once it holds a newer body) or for
+/// an index that was never created ("no body with id 7"). Joints work the same way, with their
+/// own slots. A backend that never removes anything hands out BodyId{0}, BodyId{1}, ... as
+/// before. (A slot's generation wraps after 2^32 removals; ids of that slot may then repeat.)
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -99,13 +95,45 @@ class Backend {
   /// Adds the ground plane. At most once. Throws std::invalid_argument on bad values.
   void setGround(const GroundDesc& ground);
 
-  /// Creates a body; ids are consecutive from 0. Throws std::invalid_argument on a non-finite
-  /// value, a non-positive mass or size, an inertia that is not symmetric positive definite.
+  // --- Bodies ---------------------------------------------------------------------------------
+
+  /// Creates a body in a free or new slot (see the class comment) and returns its id. Throws
+  /// std::invalid_argument on a non-finite value, a non-positive mass or size, an inertia that is
+  /// not symmetric positive definite. Any time between steps.
   BodyId createBody(const BodyDesc& desc);
+
+  /// Removes a live body (dynamic or static) and, first, every joint attached to it: those joint
+  /// ids become stale too. The body's forces added for the coming step are dropped with it. Any
+  /// time between steps. Throws std::invalid_argument for a stale or unknown id.
+  void removeBody(BodyId body);
+
+  /// Sets a live dynamic body's state (world frame): the reference-frame `position` (m) and
+  /// `orientation` (a unit quaternion; one within 1e-6 of unit length is normalised, others are
+  /// rejected), the COM `linearVelocity` (m/s) and the `angularVelocity` (rad/s). `state.com` is
+  /// ignored: the COM follows from the pose and the body's COM offset. Forces already added for
+  /// the coming step are kept; each keeps the torque it had about the COM where it was added.
+  /// Joints are not moved along: a jointed body set away from its partners is pulled back by the
+  /// joint error correction over the next steps. Throws std::invalid_argument for a stale or
+  /// unknown id, a static body or a non-finite value.
+  void setBodyState(BodyId body, const BodyState& state);
+
+  /// Number of body slots, live or removed: the size readStates' array must have (a slot is
+  /// never given back, only reused).
+  std::size_t bodyCount() const { return bodySlots_.size(); }
+  /// Number of live bodies.
+  std::size_t liveBodyCount() const { return liveBodies_; }
+  /// True when `body` is the body now living in its slot (false for null, stale, unknown ids).
+  bool isLive(BodyId body) const;
+  /// The id of the body living in `slot`, or a null id when that body was removed. Throws
+  /// std::invalid_argument when slot >= bodyCount().
+  BodyId bodyId(std::uint32_t slot) const;
+
+  // --- Joints ---------------------------------------------------------------------------------
 
   /// Ball-and-socket joint at a world anchor (m). `b` may be null: the joint then holds `a` to the
   /// world. Two dynamic bodies connected by a joint do not collide with each other (a static
-  /// body counts as the world: a body jointed to it still collides with it).
+  /// body counts as the world: a body jointed to it still collides with it). Joint ids count all
+  /// joint kinds together and reuse slots like body ids.
   JointId createBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor);
 
   /// Hinge (revolute) joint: `a` and `b` share the point `worldAnchor` (world, m) and the line
@@ -133,59 +161,124 @@ class Backend {
   /// or a backend without fixedJoints.
   JointId createFixedJoint(BodyId a, BodyId b);
 
+  /// Removes a live joint of any kind; its two bodies collide with each other again unless
+  /// another joint still connects them. Throws std::invalid_argument for a stale or unknown id.
+  void removeJoint(JointId joint);
+
+  /// Number of joint slots, live or removed.
+  std::size_t jointCount() const { return jointSlots_.size(); }
+  /// Number of live joints.
+  std::size_t liveJointCount() const { return liveJoints_; }
+  /// True when `joint` is the joint now living in its slot (false for null, stale, unknown ids).
+  bool isLive(JointId joint) const;
+  /// The id of the joint living in `slot`, or a null id when that joint was removed. Throws
+  /// std::invalid_argument when slot >= jointCount().
+  JointId jointId(std::uint32_t slot) const;
+
+  // --- Forces, steps, states ------------------------------------------------------------------
+
   /// Adds a world force (N) at a world point (m) for the next step only.
   void addForceAtPoint(BodyId body, const Vec3& force, const Vec3& worldPoint);
 
-  /// Adds many forces at once (same meaning as addForceAtPoint), one virtual call per batch.
+  /// Adds many forces at once (same meaning as addForceAtPoint), one virtual call per batch. The
+  /// whole batch is validated first: one stale id throws and adds none of it.
   void addForces(std::span<const AppliedForce> forces);
 
   /// Advances the engine by exactly one step of dt seconds (> 0), then clears applied forces.
   void step(double dt);
 
-  /// State of one body.
+  /// State of one live body.
   BodyState state(BodyId body) const;
 
-  /// States of all bodies in id order; `out.size()` must equal bodyCount().
+  /// States of all slots in slot order; `out.size()` must equal bodyCount(). A removed body's
+  /// slot gets a default BodyState{} (zero position and velocities, identity orientation).
   void readStates(std::span<BodyState> out) const;
-
-  /// Number of bodies created so far (the next body id).
-  std::size_t bodyCount() const { return bodyCount_; }
-  /// Number of joints of all kinds created so far.
-  std::size_t jointCount() const { return jointCount_; }
 
  protected:
   Backend() = default;
 
+  /// Throws std::invalid_argument unless `body` is live; `what` names the caller in the message.
+  /// For adapters' own public methods that take ids (native handles).
+  void checkBody(BodyId body, const char* what) const;
+
+  /// For adapters' record vectors: puts `record` into `slot`, appending when slot == size().
+  template <class Record>
+  static void storeAt(std::vector<Record>& records, std::uint32_t slot, Record record) {
+    if (slot == records.size()) {
+      records.push_back(std::move(record));
+    } else {
+      records[slot] = std::move(record);
+    }
+  }
+
  private:
+  // The hooks. The base class has validated every argument: ids are live (or null where the
+  // public method allows it), numbers finite, quaternions and axes unit.
   virtual std::string_view doName() const = 0;
   virtual BackendCapabilities doCapabilities() const = 0;
   virtual void doSetGravity(const Vec3& gravity) = 0;
   virtual void doSetGround(const GroundDesc& ground) = 0;
-  /// Must return BodyId{bodyCount()} (consecutive ids).
-  virtual BodyId doCreateBody(const BodyDesc& desc) = 0;
-  virtual JointId doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor) = 0;
+  /// Fills `slot`: == bodyCount() to append, or the slot of a removed body to reuse.
+  virtual void doCreateBody(const BodyDesc& desc, std::uint32_t slot) = 0;
+  /// Destroys the engine objects of a live body. Its joints were removed already.
+  virtual void doRemoveBody(std::uint32_t slot) = 0;
+  /// A dynamic body; `state.orientation` is unit and `state.com` is the COM of that pose.
+  virtual void doSetBodyState(std::uint32_t slot, const BodyState& state) = 0;
+  /// Joint hooks fill `slot` like doCreateBody.
+  virtual void doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
+                                 std::uint32_t slot) = 0;
   /// `worldAxis` is unit; `a` and `b` are distinct, at least one is dynamic, `b` may be null.
   /// Called only when doCapabilities().hingeJoints; the default throws std::logic_error.
-  virtual JointId doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
-                                     const Vec3& worldAxis, std::optional<HingeLimits> limits);
+  virtual void doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
+                                  const Vec3& worldAxis, std::optional<HingeLimits> limits,
+                                  std::uint32_t slot);
   /// Same guarantees on the bodies. Called only when doCapabilities().fixedJoints; the default
   /// throws std::logic_error.
-  virtual JointId doCreateFixedJoint(BodyId a, BodyId b);
-  /// Arguments are already validated and finite.
+  virtual void doCreateFixedJoint(BodyId a, BodyId b, std::uint32_t slot);
+  /// Destroys a live joint; the bodies it connects are still live.
+  virtual void doRemoveJoint(std::uint32_t slot) = 0;
+  /// Every body is live; a static body's force may be ignored.
   virtual void doAddForces(std::span<const AppliedForce> forces) = 0;
   virtual void doStep(double dt) = 0;
-  /// `out.size()` == bodyCount().
+  /// `out.size()` == bodyCount(). Must fill every live slot and must not touch the engine for a
+  /// removed one (the base class then writes BodyState{} there).
   virtual void doReadStates(std::span<BodyState> out) const = 0;
   virtual BodyState doState(BodyId body) const = 0;
 
-  void checkBody(BodyId body, const char* what) const;
-  /// Both ids known (b may be null), different, and at least one dynamic.
-  void checkJointBodies(BodyId a, BodyId b) const;
+  /// What the base class keeps per body slot: read on every force, so kept small.
+  struct BodySlot {
+    std::uint32_t generation = 0;  ///< Of the current (or, when !live, the next) body.
+    bool live = false;
+    bool isStatic = false;
+  };
+  /// What the base class keeps per joint slot.
+  struct JointSlot {
+    std::uint32_t generation = 0;
+    bool live = false;
+    std::uint32_t bodyA = BodyId::kNull;  ///< Slots of the two bodies (bodyB kNull: the world).
+    std::uint32_t bodyB = BodyId::kNull;
+  };
 
-  std::size_t bodyCount_ = 0;
-  std::size_t jointCount_ = 0;
+  /// Both ids live (b may be null), different, and at least one dynamic.
+  void checkJointBodies(BodyId a, BodyId b) const;
+  void checkJoint(JointId joint, const char* what) const;
+  /// The slot the next body (joint) goes into.
+  std::uint32_t nextBodySlot() const;
+  std::uint32_t nextJointSlot() const;
+  /// Records a joint the adapter has just created in nextJointSlot().
+  JointId commitJoint(BodyId a, BodyId b);
+  /// Removes a live joint (engine and bookkeeping).
+  void removeJointSlot(std::uint32_t slot);
+
+  std::vector<BodySlot> bodySlots_;
+  std::vector<Vec3> comOffsets_;                        ///< Per body slot (m, reference frame).
+  std::vector<std::vector<std::uint32_t>> bodyJoints_;  ///< Per body slot: its joints' slots.
+  std::vector<std::uint32_t> freeBodies_;               ///< Removed body slots, last freed last.
+  std::size_t liveBodies_ = 0;
+  std::vector<JointSlot> jointSlots_;
+  std::vector<std::uint32_t> freeJoints_;
+  std::size_t liveJoints_ = 0;
   bool hasGround_ = false;
-  std::vector<bool> isStatic_;
 };
 
 }  // namespace gale

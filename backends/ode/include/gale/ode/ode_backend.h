@@ -4,8 +4,11 @@
 ///
 /// The adapter maps gale's body description onto ODE without computing any aerodynamics: the ODE
 /// body origin is the centre of mass (ODE requires it), geoms are offset from it, and every state
-/// read back is converted to the body's reference frame. No ODE header leaks through this file.
+/// read back is converted to the body's reference frame. No ODE header leaks through this file:
+/// the native handles are pointers to ODE's own incomplete types, which is what its dWorldID,
+/// dSpaceID, dBodyID and dGeomID typedefs are, so they pass straight to ODE's API.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -13,19 +16,50 @@
 
 #include "gale/core/backend.h"
 
+// ODE's handle types (ode/common.h: typedef struct dxWorld *dWorldID, ...).
+struct dxWorld;
+struct dxSpace;
+struct dxBody;
+struct dxGeom;
+
 namespace gale {
 
-/// A Backend driven by ODE's accurate direct solver (dWorldStep), one engine step per step().
+/// A Backend driven by ODE: one engine step per step(), with the direct solver (dWorldStep) or,
+/// in a step with many contacts, the iterative one (docs/architecture.md, "The ODE adapter").
 ///
 /// Units are SI throughout (m, s, kg, N, rad). Many OdeBackend objects may be alive at once; ODE's
 /// process-wide initialisation (dInitODE2 / dCloseODE) is reference counted across them. One
 /// backend must be used by one thread at a time; different backends may run on different threads.
+///
+/// Game objects. A game may add its own bodies and joints to world() and its own geoms (or a space
+/// of geoms) to space(), between steps. They are stepped and collided with gale's bodies, the
+/// ground and each other like gale's own: every contact takes the ground's friction and
+/// restitution; geoms inside a game's sub-space collide with everything outside it, not with each
+/// other. A game geom must belong to no body or to a body of world(). gale never reads a game
+/// object's data and never reports its state. Removing a gale body leaves a game joint on it
+/// attached to nothing (ODE's dBodyDestroy rule). Destroying the backend destroys everything in
+/// its world and space, the game's objects included (ODE's dWorldDestroy and cleanup-space
+/// rules): a game destroys its own objects before that, or never.
 class OdeBackend final : public Backend {
  public:
   /// Creates an empty world: gravity (0, 0, -9.81) m/s^2, no ground, no bodies.
   OdeBackend();
-  /// Destroys contacts, joints, geoms, bodies and the world, then releases ODE if it was the last.
+  /// Destroys contacts, the space with every geom in it, the world with every body and joint in
+  /// it, then releases ODE if it was the last user.
   ~OdeBackend() override;
+
+  /// The ODE world (a dWorldID). Lives as long as the backend.
+  dxWorld* world();
+  /// The collision space (a dSpaceID) holding gale's geoms and the ground. Lives as long as the
+  /// backend.
+  dxSpace* space();
+  /// The ODE body (a dBodyID) of a live gale body; null for a static body, which has a geom only.
+  /// Its origin is the body's centre of mass, its axes the reference frame's. Valid until the
+  /// body is removed. Throws std::invalid_argument for a stale or unknown id.
+  dxBody* body(BodyId id);
+  /// The geom (a dGeomID) of a live gale body, offset from the ODE body (placed in the world for
+  /// a static body). Valid until the body is removed. Throws like body().
+  dxGeom* geom(BodyId id);
 
  private:
   struct Impl;
@@ -34,11 +68,15 @@ class OdeBackend final : public Backend {
   BackendCapabilities doCapabilities() const override;
   void doSetGravity(const Vec3& gravity) override;
   void doSetGround(const GroundDesc& ground) override;
-  BodyId doCreateBody(const BodyDesc& desc) override;
-  JointId doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor) override;
-  JointId doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor, const Vec3& worldAxis,
-                             std::optional<HingeLimits> limits) override;
-  JointId doCreateFixedJoint(BodyId a, BodyId b) override;
+  void doCreateBody(const BodyDesc& desc, std::uint32_t slot) override;
+  void doRemoveBody(std::uint32_t slot) override;
+  void doSetBodyState(std::uint32_t slot, const BodyState& state) override;
+  void doCreateBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
+                         std::uint32_t slot) override;
+  void doCreateHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor, const Vec3& worldAxis,
+                          std::optional<HingeLimits> limits, std::uint32_t slot) override;
+  void doCreateFixedJoint(BodyId a, BodyId b, std::uint32_t slot) override;
+  void doRemoveJoint(std::uint32_t slot) override;
   void doAddForces(std::span<const AppliedForce> forces) override;
   void doStep(double dt) override;
   void doReadStates(std::span<BodyState> out) const override;
