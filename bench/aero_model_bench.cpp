@@ -1,4 +1,4 @@
-// The aerodynamic pass over many bodies at once (AeroModel), engine-free: ns per body.
+// The aerodynamic pass over many bodies at once (AeroWorld), engine-free: ns per body.
 
 #include <cstddef>
 #include <random>
@@ -6,7 +6,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "gale/core/aero_model.h"
+#include "gale/core/aero_world.h"
+#include "gale/core/scene.h"
 #include "particle_scene.h"
 
 namespace gale::bench {
@@ -46,13 +47,15 @@ Scene plateScene(std::size_t n) {
 void BM_AeroEvaluateSpheres(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const Scene scene = particleScene(n, true);
-  const AeroModel model(scene);
+  const AeroWorld world = makeAeroWorld(scene, false);
   const std::vector<BodyState> states = variedStates(scene);
   std::vector<AeroSample> samples;
-  samples.reserve(model.bindingCount());
+  std::vector<AppliedForce> forces;
+  samples.reserve(world.size());
+  forces.reserve(world.size());
   double t = 0.0;
   for (auto _ : state) {
-    model.evaluate(states, t, samples);
+    world.computeForces(states, t, 1.0 / 60.0, forces, &samples);
     benchmark::DoNotOptimize(samples.data());
     benchmark::ClobberMemory();
     t += 1.0 / 60.0;
@@ -64,21 +67,21 @@ void BM_AeroEvaluateSpheres(benchmark::State& state) {
 }
 BENCHMARK(BM_AeroEvaluateSpheres)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
-// AeroModel::forces, the whole aero pass of a step: evaluate plus (when stabilising) the
+// AeroWorld::computeForces, the whole aero pass of a step: evaluate plus (when stabilising) the
 // linearly implicit correction. Args: N, stabilise (0/1), primitive (0 sphere, 1 plate).
 void BM_AeroForces(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const bool stabilise = state.range(1) != 0;
   const Scene scene = state.range(2) == 0 ? particleScene(n, true) : plateScene(n);
-  const AeroModel model(scene);
+  const AeroWorld world = makeAeroWorld(scene, stabilise);
   const std::vector<BodyState> states = variedStates(scene);
   std::vector<AeroSample> samples;
   std::vector<AppliedForce> forces;
-  samples.reserve(model.bindingCount());
-  forces.reserve(model.bindingCount());
+  samples.reserve(world.size());
+  forces.reserve(world.size());
   double t = 0.0;
   for (auto _ : state) {
-    model.forces(states, t, 1.0 / 60.0, stabilise, samples, forces);
+    world.computeForces(states, t, 1.0 / 60.0, forces, &samples);
     benchmark::DoNotOptimize(forces.data());
     benchmark::ClobberMemory();
     t += 1.0 / 60.0;

@@ -3,7 +3,7 @@
 #include <numbers>
 
 #include "gale/core/aero.h"
-#include "gale/core/aero_model.h"
+#include "aero_kernels.h"
 
 namespace gale {
 namespace {

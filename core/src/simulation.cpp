@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace gale {
@@ -26,14 +27,95 @@ void setValue(NumericalFault& f, const Vec3& v) {
 }  // namespace
 
 Simulation::Simulation(Scene scene, Backend& backend, SimulationOptions options)
-    : scene_(std::move(scene)), backend_(backend), options_(options), aero_(scene_) {
+    : scene_(std::move(scene)),
+      backend_(backend),
+      options_(options),
+      aero_(makeAeroWorld(scene_, options.stabilise, &aeroOf_)) {
   if (backend_.bodyCount() != 0) throw std::invalid_argument("Simulation needs an empty backend");
   buildScene(scene_, backend_);
-  samples_.reserve(aero_.bindingCount());
-  forces_.reserve(aero_.bindingCount());
-  states_.resize(scene_.bodies.size());
-  next_.resize(scene_.bodies.size());
+  resizeBuffers();
   backend_.readStates(states_);
+}
+
+// Every buffer step() uses at its size for the current bodies, so step() never allocates.
+void Simulation::resizeBuffers() {
+  samples_.reserve(aero_.size());
+  forces_.reserve(aero_.size());
+  states_.resize(backend_.bodyCount());
+  next_.resize(backend_.bodyCount());
+  aeroOf_.resize(backend_.bodyCount());
+}
+
+void Simulation::requireRunning(const char* what) const {
+  if (fault_)
+    throw std::logic_error(std::string(what) + ": the simulation was stopped by a numerical fault");
+}
+
+BodyId Simulation::addBody(const BodySpec& spec) {
+  requireRunning("addBody");
+  // Checked before the engine sees the body, so a bad primitive leaves nothing behind.
+  const std::optional<AeroBodyDesc> aero = aeroBodyDesc(spec, scene_.world);
+  if (aero) AeroWorld(aero_.settings()).add(BodyId{0}, *aero);
+  const BodyId id = backend_.createBody(toBodyDesc(spec));
+  if (id.index == scene_.bodies.size()) {
+    scene_.bodies.push_back(spec);
+  } else {
+    scene_.bodies[id.index] = spec;
+  }
+  const AeroBodyId handle = aero ? aero_.add(id, *aero) : AeroBodyId{};
+  resizeBuffers();
+  aeroOf_[id.index] = handle;
+  states_[id.index] = backend_.state(id);
+  return id;
+}
+
+void Simulation::removeBody(BodyId body) {
+  requireRunning("removeBody");
+  backend_.removeBody(body);  // throws for a stale id before anything changes
+  if (aeroOf_[body.index].valid()) aero_.remove(aeroOf_[body.index]);
+  aeroOf_[body.index] = AeroBodyId{};
+  states_[body.index] = BodyState{};
+}
+
+JointId Simulation::addJoint(const JointSpec& joint) {
+  requireRunning("addJoint");
+  const auto live = [&](std::size_t slot) {
+    const BodyId id = slot < backend_.bodyCount()
+                          ? backend_.bodyId(static_cast<std::uint32_t>(slot))
+                          : BodyId{};
+    if (!id.valid())
+      throw std::invalid_argument("joint '" + joint.name + "': no live body in slot " +
+                                  std::to_string(slot));
+    return id;
+  };
+  const BodyId a = live(joint.body1);
+  const BodyId b = joint.body2 ? live(*joint.body2) : BodyId{};
+  const JointId id = createJoint(backend_, joint, a, b);
+  scene_.joints.push_back(joint);
+  return id;
+}
+
+void Simulation::removeJoint(JointId joint) {
+  requireRunning("removeJoint");
+  backend_.removeJoint(joint);
+}
+
+void Simulation::setBodyState(BodyId body, const BodyState& state) {
+  requireRunning("setBodyState");
+  backend_.setBodyState(body, state);
+  states_[body.index] = backend_.state(body);
+}
+
+void Simulation::setWind(const Wind& wind) {
+  requireRunning("setWind");
+  aero_.setWind(wind);
+  scene_.world.wind = aero_.wind();
+}
+
+void Simulation::setFluid(const Fluid& fluid) {
+  requireRunning("setFluid");
+  aero_.setFluid(fluid);
+  scene_.world.fluid = fluid;
 }
 
 void Simulation::stop(NumericalFault fault) {
@@ -56,7 +138,7 @@ void Simulation::step(double dt) {
   using Clock = std::chrono::steady_clock;
   Clock::time_point t0, t1;
   if (options_.timing) t0 = Clock::now();
-  aero_.forces(states_, time_, dt, options_.stabilise, samples_, forces_);
+  aero_.computeForces(states_, time_, dt, forces_, &samples_);
   // One finite check per force, before the engine can see it.
   for (const AppliedForce& f : forces_) {
     const bool forceOk = f.force.allFinite();

@@ -1,6 +1,7 @@
 #include "gale/core/wind.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -47,19 +48,32 @@ double normal(std::uint64_t seed, std::uint64_t stream, std::int64_t k) {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+// `preferred` with its part along the unit `up` removed, normalised; the next world axis when
+// `preferred` is along `up`.
+Vec3 horizontal(const Vec3& up, const Vec3& preferred) {
+  for (const Vec3& axis : std::array<Vec3, 4>{preferred, Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()}) {
+    const Vec3 h = axis - axis.dot(up) * up;
+    if (h.norm() > 1e-6) return h.normalized();
+  }
+  return preferred;  // unreachable for a unit `up`
+}
+
 }  // namespace
 
 DrydenTurbulence::DrydenTurbulence(const TurbulenceSettings& settings, const Vec3& meanDirection,
-                                   double speed)
+                                   double speed, const Vec3& up)
     : settings_(settings), speed_(speed) {
   if (!(settings.intensity > 0.0) || !(settings.lengthScale > 0.0) || !(speed > 0.0) ||
       !std::isfinite(settings.intensity) || !std::isfinite(settings.lengthScale) ||
       !std::isfinite(speed))
     throw std::invalid_argument("turbulence needs a finite intensity, length scale and speed > 0");
   // Axes: u along the mean wind, v horizontal across it, w = u x v (up for a horizontal wind).
-  Vec3 u = meanDirection.norm() > 0.0 ? Vec3(meanDirection.normalized()) : Vec3(Vec3::UnitX());
-  Vec3 v = Vec3::UnitZ().cross(u);
-  if (v.norm() < 1e-9) v = Vec3::UnitY();
+  // Without a mean wind u is world x made horizontal; for a vertical mean wind v is world y made
+  // horizontal (each exactly x and y in a Z-up world).
+  Vec3 u = meanDirection.norm() > 0.0 ? Vec3(meanDirection.normalized())
+                                      : horizontal(up, Vec3::UnitX());
+  Vec3 v = up.cross(u);
+  if (v.norm() < 1e-9) v = horizontal(up, Vec3::UnitY());
   v.normalize();
   axes_.col(0) = u;
   axes_.col(1) = v;
@@ -170,18 +184,19 @@ Vec3 DrydenTurbulence::at(const Vec3& p, double t) const {
 
 Vec3 Wind::at(const Vec3& p, double t) const {
   Vec3 v = velocity;
-  if (shear.profile != WindShear::Profile::Uniform) v *= shear.factor(p.z());
+  if (shear.profile != WindShear::Profile::Uniform) v *= shear.factor(p.dot(up_));
   for (const Gust& g : gusts) v += g.at(t);
   if (dryden_) v += dryden_->at(p, t);
   return v;
 }
 
-void Wind::prepare() {
+void Wind::prepare(const Vec3& up) {
+  up_ = up;
   dryden_.reset();
   if (!turbulence) return;
   const double mean = velocity.norm();
   const double speed = turbulence->convectionSpeed.value_or(std::max(mean, 1.0));
-  dryden_.emplace(*turbulence, velocity, speed);
+  dryden_.emplace(*turbulence, velocity, speed, up_);
 }
 
 }  // namespace gale

@@ -5,42 +5,41 @@
 #include <stdexcept>
 #include <vector>
 
-#include "gale/core/aero_model.h"
+#include "gale/core/aero_world.h"
 
 namespace gale {
 
-AeroReference aeroReference(const Scene& scene, std::size_t index) {
-  const BodySpec& b = scene.bodies.at(index);
-  const AeroSpec& a = b.aero;
-  AeroReference ref;
-  switch (a.kind) {
-    case AeroKind::Sphere: {
-      const double r = a.radius.value_or(b.shape.radius);
-      ref = {std::numbers::pi * r * r, 2.0 * r};
-      break;
-    }
-    case AeroKind::Cylinder: {
-      const double r = a.radius.value_or(b.shape.radius);
-      const double l = a.length.value_or(b.shape.type == ShapeType::Sphere ? 2.0 * r : b.shape.length);
-      ref = {2.0 * r * l, 2.0 * r};
-      break;
-    }
-    case AeroKind::FlatPlate: {
-      const Vec3 size = a.size.value_or(b.shape.size);
-      int thin = 0;
-      for (int k = 1; k < 3; ++k)
-        if (size[k] < size[thin]) thin = k;
-      const int ia = (thin + 1) % 3, ib = (thin + 2) % 3;
-      // Chord: the in-plane side whose axis is closer to body x.
-      const Mat3 axes = b.shape.orientation.toRotationMatrix();
-      const bool aAlongX = std::abs(axes(0, ia)) >= std::abs(axes(0, ib));
-      ref = {size[ia] * size[ib], aAlongX ? size[ia] : size[ib]};
-      break;
-    }
-    case AeroKind::None:
-      throw std::invalid_argument("body '" + b.name + "' has no AeroPrimitive");
+namespace {
+
+// The body's primitive as the tunnel holds it. A static body's primitive is measured too (the
+// tunnel never moves the body, so its mass properties play no part: stand-ins are used).
+AeroBodyDesc tunnelDesc(const Scene& scene, std::size_t index) {
+  BodySpec body = scene.bodies.at(index);
+  if (body.aero.kind == AeroKind::None)
+    throw std::invalid_argument("body '" + body.name + "' has no AeroPrimitive");
+  if (body.isStatic) {
+    body.isStatic = false;
+    body.mass = 1.0;
+    body.inertia = Mat3::Identity();
   }
-  return ref;
+  return *aeroBodyDesc(body, scene.world);
+}
+
+}  // namespace
+
+AeroReference aeroReference(const Scene& scene, std::size_t index) {
+  const AeroBodyDesc desc = tunnelDesc(scene, index);
+  if (const auto* s = std::get_if<SphereAero>(&desc.primitive)) {
+    const double r = s->params.radius;
+    return {std::numbers::pi * r * r, 2.0 * r};
+  }
+  if (const auto* c = std::get_if<CylinderAero>(&desc.primitive))
+    return {2.0 * c->params.radius * c->params.length, 2.0 * c->params.radius};
+  const auto& p = std::get<PlateAero>(desc.primitive);
+  // Chord: the in-plane side whose axis is closer to body x.
+  const Vec3 axisB = p.normal.cross(p.axisA);
+  const bool aAlongX = std::abs(p.axisA.x()) >= std::abs(axisB.x());
+  return {p.params.sizeA * p.params.sizeB, aAlongX ? p.params.sizeA : p.params.sizeB};
 }
 
 TunnelPoint windTunnel(const Scene& scene, std::size_t index, double speed, double alpha,
@@ -51,21 +50,24 @@ TunnelPoint windTunnel(const Scene& scene, std::size_t index, double speed, doub
   const AeroReference ref = aeroReference(scene, index);
   const Vec3 v(-std::cos(alpha) * std::cos(beta), std::sin(beta), std::sin(alpha) * std::cos(beta));
 
-  Scene tunnel;
-  tunnel.world.fluid = scene.world.fluid;
-  tunnel.world.dragLaw = scene.world.dragLaw;
-  tunnel.world.wind.velocity = speed * v;  // the body is still: V_rel = wind
-  BodySpec body = scene.bodies[index];
-  body.position = Vec3::Zero();
-  body.orientation = Quat::Identity();
-  tunnel.bodies.push_back(body);
-  const AeroModel model(tunnel);
+  const BodySpec& body = scene.bodies[index];
+  AeroWorldSettings settings;
+  settings.fluid = scene.world.fluid;
+  settings.gravity = scene.world.gravity;
+  settings.stabilise = false;  // the loads themselves
+  AeroWorld world(settings);
+  Wind wind;
+  wind.velocity = speed * v;  // the body is still: V_rel = wind
+  world.setWind(wind);
+  world.add(BodyId{0}, tunnelDesc(scene, index));
 
+  // The reference frame at the world origin, aligned with the world; only the spin is kept.
   BodyState state;
   state.com = body.comOffset;
   state.angularVelocity = body.angularVelocity;
   std::vector<AeroSample> samples;
-  model.evaluate(std::span<const BodyState>(&state, 1), 0.0, samples);
+  std::vector<AppliedForce> forces;
+  world.computeForces(std::span<const BodyState>(&state, 1), 0.0, 1.0, forces, &samples);
 
   TunnelPoint out;
   out.alpha = alpha;

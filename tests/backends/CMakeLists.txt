@@ -16,3 +16,7 @@ gale_add_test(soak_test SOURCES soak_test.cpp LIBS gale::backends gale::loaders 
 
 # The shipped kite flies for 30 s on every compiled backend.
 gale_add_test(kite_test SOURCES kite_test.cpp LIBS gale::backends gale::loaders gale::core)
+
+# Simulation at run time (spawn, remove, set state, change wind and fluid, joints) on every backend.
+gale_add_test(simulation_runtime_test SOURCES simulation_runtime_test.cpp
+              LIBS gale::backends gale::core)

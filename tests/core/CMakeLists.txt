@@ -4,6 +4,11 @@ gale_add_test(core_test
 gale_add_test(core_fast_path_test
   SOURCES aero_fast_path_test.cpp
   LIBS gale::core)
+# It checks a private kernel of gale_core too.
+target_include_directories(core_fast_path_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+gale_add_test(core_aero_world_test
+  SOURCES aero_world_test.cpp
+  LIBS gale::core)
 # Its own program: it replaces the global operator new to count allocations.
 gale_add_test(core_allocation_test
   SOURCES allocation_test.cpp

@@ -10,8 +10,12 @@
 #include <gtest/gtest.h>
 
 #include "gale/core/aero.h"
-#include "gale/core/aero_model.h"
+#include "gale/core/aero_world.h"
+#include "gale/core/scene.h"
 #include "gale/core/stabilise.h"
+
+// The private kernel header (core/src): its force-only plate evaluation.
+#include "aero_kernels.h"
 
 namespace gale {
 namespace {
@@ -98,7 +102,7 @@ BodySpec sphereBody(double radius, double mass, const Vec3& position) {
   return b;
 }
 
-TEST(AeroModelFastPath, SphereAtTheComStabilisesLikeTheGeneralSolve) {
+TEST(AeroWorldFastPath, SphereAtTheComStabilisesLikeTheGeneralSolve) {
   // Light and heavy spheres, fixed C_D and both C_D(Re) laws, slow (Stokes) to fast.
   Scene scene;
   scene.world.wind.velocity = Vec3(5.0, 1.0, 0.0);
@@ -120,11 +124,11 @@ TEST(AeroModelFastPath, SphereAtTheComStabilisesLikeTheGeneralSolve) {
       }
     }
   }
-  const AeroModel model(scene);
+  const AeroWorld world = makeAeroWorld(scene);
   std::vector<AeroSample> samples;
   std::vector<AppliedForce> forces;
   const double dt = 1.0 / 60.0;
-  model.forces(states, 0.0, dt, true, samples, forces);
+  world.computeForces(states, 0.0, dt, forces, &samples);
   ASSERT_EQ(forces.size(), scene.bodies.size());
   for (std::size_t i = 0; i < forces.size(); ++i) {
     const AeroSample& s = samples[i];
@@ -144,7 +148,7 @@ TEST(AeroModelFastPath, SphereAtTheComStabilisesLikeTheGeneralSolve) {
   }
 }
 
-TEST(AeroModelFastPath, OffCentreSphereUsesThePointInverseMass) {
+TEST(AeroWorldFastPath, OffCentreSphereUsesThePointInverseMass) {
   // A sphere primitive 0.3 m from the COM: the force pushes and turns the body.
   Scene scene;
   BodySpec b = sphereBody(0.05, 0.02, Vec3::Zero());
@@ -152,11 +156,11 @@ TEST(AeroModelFastPath, OffCentreSphereUsesThePointInverseMass) {
   scene.bodies.push_back(b);
   BodyState s;
   s.linearVelocity = Vec3(0.0, 0.0, -12.0);
-  const AeroModel model(scene);
+  const AeroWorld world = makeAeroWorld(scene);
   std::vector<AeroSample> samples;
   std::vector<AppliedForce> forces;
   const double dt = 1.0 / 60.0;
-  model.forces(std::span<const BodyState>(&s, 1), 0.0, dt, true, samples, forces);
+  world.computeForces(std::span<const BodyState>(&s, 1), 0.0, dt, forces, &samples);
   const Mat3 k = pointInverseMass(1.0 / b.mass, b.inertia.inverse(), Vec3(0.3, 0.0, 0.0));
   const Vec3 expected = stabilisedForce(samples[0].load.force, samples[0].load.jacobian, k, dt,
                                         scene.world.gravity);

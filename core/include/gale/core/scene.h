@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gale/core/aero.h"
+#include "gale/core/aero_world.h"
 #include "gale/core/backend.h"
 #include "gale/core/fluid.h"
 #include "gale/core/math.h"
@@ -107,8 +108,25 @@ struct Scene {
   std::optional<std::size_t> findBody(const std::string& name) const;
 };
 
+/// The aerodynamic description of a scene body: its AeroSpec resolved against its shape and the
+/// world's defaults (the one place that does so: Simulation, the wind tunnel and the benchmarks
+/// all go through it). Empty for a static body or one without a primitive. A plate spans the
+/// box's two largest sizes and its normal is the smallest; a Cylinder primitive on a Sphere body
+/// is Rhodes' (2005) bounding cylinder along the spin.
+std::optional<AeroBodyDesc> aeroBodyDesc(const BodySpec& body, const WorldSpec& world);
+
+/// An aerodynamic world with the scene's fluid, gravity and wind, and every body that has a
+/// primitive; body i reads state i (BodyId{i}). `handles`, when given, receives one handle per
+/// scene body (null for a body without aerodynamics).
+AeroWorld makeAeroWorld(const Scene& scene, bool stabilise = true,
+                        std::vector<AeroBodyId>* handles = nullptr);
+
 /// Backend description of a scene body (mass, inertia, pose, velocities).
 BodyDesc toBodyDesc(const BodySpec& body);
+
+/// Creates `joint` in `backend` between the bodies `a` and `b` (b null: the world), which stand
+/// for joint.body1 and joint.body2; joint.type, anchor, axis and limits say the rest.
+JointId createJoint(Backend& backend, const JointSpec& joint, BodyId a, BodyId b);
 
 /// Creates every body, joint, the gravity and the ground of `scene` in `backend`.
 /// Body i of the scene becomes BodyId{i}.

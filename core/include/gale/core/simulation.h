@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "gale/core/aero.h"
-#include "gale/core/aero_model.h"
+#include "gale/core/aero_world.h"
 #include "gale/core/backend.h"
 #include "gale/core/numerical_fault.h"
 #include "gale/core/scene.h"
@@ -34,6 +34,13 @@ struct SimulationTiming {
 
 /// Runs one Scene on one Backend. Builds the scene into the backend on construction; the
 /// backend must be empty and must outlive the Simulation.
+///
+/// Between steps the run may change: bodies and joints are added and removed, a body's state is
+/// set, the wind and the fluid are replaced, and game code may add its own objects to the engine
+/// world through backend() (the adapters' native handles, docs/embedding.md). Body ids are the
+/// backend's: slots with generations, so a removed body's id stays invalid when its slot is
+/// reused. states() always has one entry per slot (backend().bodyCount()); a removed body's entry
+/// is a default BodyState{}.
 class Simulation {
  public:
   Simulation(Scene scene, Backend& backend, SimulationOptions options = {});
@@ -50,6 +57,30 @@ class Simulation {
   /// step() throws std::logic_error: the engine's world may hold the bad numbers.
   void step(double dt);
 
+  // --- Changes between steps (each throws std::invalid_argument on bad input, and
+  // std::logic_error after a numerical fault). None of them allocates in step() afterwards.
+
+  /// Adds a body (its pose, velocities, mass properties and aerodynamics as a scene body's) and
+  /// returns its id; its state is in states() at once. `body.sourceLine` is kept for messages.
+  BodyId addBody(const BodySpec& body);
+  /// Removes a live body, its joints and its aerodynamics.
+  void removeBody(BodyId body);
+  /// True when `body` is live.
+  bool isLive(BodyId body) const { return backend_.isLive(body); }
+  /// Adds a joint; joint.body1 and joint.body2 are body slots (BodyId::index) of live bodies.
+  JointId addJoint(const JointSpec& joint);
+  /// Removes a live joint.
+  void removeJoint(JointId joint);
+  /// Sets a live dynamic body's state (Backend::setBodyState: reference pose, COM velocity,
+  /// angular velocity, world frame; `state.com` ignored) and reads it back into states().
+  void setBodyState(BodyId body, const BodyState& state);
+  /// Replaces the wind from the next step on (also scene().world.wind).
+  void setWind(const Wind& wind);
+  /// Replaces the fluid from the next step on (also scene().world.fluid).
+  void setFluid(const Fluid& fluid);
+  /// The aerodynamic world this simulation applies (bodies, wind, fluid).
+  const AeroWorld& aero() const { return aero_; }
+
   /// The fault that stopped this simulation, or null while it runs.
   const NumericalFault* fault() const { return fault_ ? &*fault_ : nullptr; }
 
@@ -64,6 +95,9 @@ class Simulation {
   /// The primitives evaluated in the last step (unstabilised loads and relative winds), in the
   /// same order as lastAeroForces().
   std::span<const AeroSample> lastAeroSamples() const { return samples_; }
+  /// The scene as built, with bodies indexed by slot: a body added at run time fills its slot
+  /// (appended or replacing a removed body's entry); a removed body's entry stays until its slot
+  /// is reused (isLive() tells); joints added at run time are appended, removed ones stay listed.
   const Scene& scene() const { return scene_; }
   Backend& backend() { return backend_; }
   /// Time spent so far in the parts of step() (all zero unless SimulationOptions::timing).
@@ -75,7 +109,8 @@ class Simulation {
   Scene scene_;
   Backend& backend_;
   SimulationOptions options_;
-  AeroModel aero_;
+  std::vector<AeroBodyId> aeroOf_;  ///< Aerodynamic handle per body slot (null: none).
+  AeroWorld aero_;
   std::vector<AeroSample> samples_;
   std::vector<BodyState> states_;
   std::vector<BodyState> next_;  ///< States read back after the engine step, checked, then kept.
@@ -87,6 +122,8 @@ class Simulation {
   SimulationTiming timing_;
 
   [[noreturn]] void stop(NumericalFault fault);
+  void requireRunning(const char* what) const;
+  void resizeBuffers();
 };
 
 }  // namespace gale

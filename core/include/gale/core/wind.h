@@ -11,7 +11,8 @@
 
 namespace gale {
 
-/// How the mean wind grows with height above the ground.
+/// How the mean wind grows with height above the ground. Heights are measured along the wind's up
+/// direction (Wind::up(): against gravity, +Z unless the world says otherwise).
 struct WindShear {
   enum class Profile {
     Uniform,   ///< The same wind at every height.
@@ -22,9 +23,9 @@ struct WindShear {
   double referenceHeight = 10.0;  ///< h_ref (m above groundHeight) where the wind is `velocity`.
   double exponent = 1.0 / 7.0;    ///< Power-law exponent (dimensionless, >= 0).
   double roughness = 0.03;        ///< Log-profile roughness length z0 (m, > 0).
-  double groundHeight = 0.0;      ///< z_g (m): height where the profile starts from zero.
+  double groundHeight = 0.0;      ///< z_g (m along up): height where the profile starts from zero.
 
-  /// Factor (dimensionless, >= 0) by which the reference wind is scaled at height z (m).
+  /// Factor (dimensionless, >= 0) by which the reference wind is scaled at height z (m along up).
   double factor(double z) const;
 };
 
@@ -66,8 +67,10 @@ struct TurbulenceSettings {
 class DrydenTurbulence {
  public:
   /// `meanDirection`: unit direction of the mean wind, the longitudinal axis u; the lateral axis
-  /// v is horizontal and w = u x v. `speed`: convection speed U (m/s, > 0).
-  DrydenTurbulence(const TurbulenceSettings& settings, const Vec3& meanDirection, double speed);
+  /// v = up x u is horizontal and w = u x v. `speed`: convection speed U (m/s, > 0). `up`: the
+  /// world's unit up direction.
+  DrydenTurbulence(const TurbulenceSettings& settings, const Vec3& meanDirection, double speed,
+                   const Vec3& up = Vec3::UnitZ());
 
   /// Turbulent velocity (m/s, world) at point p (m) and time t (s). NaN components when p or t
   /// is not finite (so the fault surfaces where it is checked, never as a plausible wind).
@@ -126,12 +129,17 @@ struct Wind {
     return shear.profile == WindShear::Profile::Uniform && gusts.empty() && !turbulence;
   }
 
-  /// Builds the turbulence generator from `turbulence`; call after changing the settings (the
-  /// loader does). Without settings, removes it.
-  void prepare();
+  /// Builds the turbulence generator from `turbulence` for the unit up direction `up` (height of
+  /// the shear profile, turbulence axes); call after changing the settings (the loader does, and
+  /// AeroWorld::setWind does for its world's up). Without settings, removes the generator.
+  void prepare(const Vec3& up = Vec3::UnitZ());
+
+  /// The up direction the wind was prepared for (unit).
+  const Vec3& up() const { return up_; }
 
  private:
   std::optional<DrydenTurbulence> dryden_;
+  Vec3 up_ = Vec3::UnitZ();
 };
 
 }  // namespace gale

@@ -1,0 +1,69 @@
+#pragma once
+/// \file
+/// The primitive kernels in the form the aerodynamic pass calls them: pure functions of the
+/// relative wind, the orientation, the fluid and the parameters. Includes math and fluid only.
+
+#include <span>
+
+#include "gale/core/aero.h"
+#include "gale/core/fluid.h"
+#include "gale/core/math.h"
+
+namespace gale {
+
+/// Batch kernels of the aerodynamic pass, shared by AeroWorld and the primitives of aero.h
+/// (defined beside them in sphere.cpp and flat_plate.cpp). Private to gale_core: not installed.
+namespace detail {
+
+/// A sphere primitive with its fluid-dependent constants worked out once, for repeated
+/// evaluation (AeroWorld shares one between consecutive spheres with equal parameters). sphereDrag and
+/// sphereAero prepare one per call and run the same arithmetic, so both give the same loads.
+struct PreparedSphere {
+  double radius = 0.1;            ///< m.
+  double k = 0.0;                 ///< rho pi r^2 / 2 (kg/m).
+  double reynoldsPerSpeed = 0.0;  ///< Re per m/s: rho 2 r / mu (s/m).
+  double fixedCd = 0.0;           ///< The fixed C_D when hasFixedCd.
+  bool hasFixedCd = false;
+  DragLaw law = DragLaw::Seed;
+  bool magnus = true;
+};
+
+PreparedSphere prepareSphere(const SphereDragParams& params, const Fluid& fluid);
+
+/// A sphere's drag Jacobian is a Id + b u u^T, u the unit direction of the relative wind (zero
+/// when the wind is), a and b in N s/m. (No default values: arrays of tasks holding one cost
+/// nothing to create.)
+struct SphereJacobian {
+  double a;
+  double b;
+  Vec3 u;
+};
+
+/// sphereAero (or sphereDrag when !sphere.magnus) with prepared constants: sets load.force and
+/// load.jacobian (not load.point) and returns the Jacobian's parts. `spin` (rad/s, world) is
+/// read only for Magnus lift.
+SphereJacobian evaluateSphere(const PreparedSphere& sphere, const Vec3& relativeWind,
+                              const Vec3& spin, AeroLoad& load);
+
+/// One sphere of a batch for evaluateSpheres: its inputs, and where its results go. The caller
+/// sets the inputs (no default values, so that a block of tasks on the stack is free).
+struct SphereTask {
+  const PreparedSphere* sphere;  ///< Input.
+  Vec3 relativeWind;             ///< Input: m/s, world.
+  Vec3 spin;                     ///< Input: rad/s, world.
+  AeroLoad* load;                ///< Input: receives force and jacobian (not point).
+  SphereJacobian jacobian;       ///< Output: the Jacobian's parts.
+  double speed;                  ///< Output: |relativeWind| (m/s).
+};
+
+/// evaluateSphere for each task, the same results, faster for many spheres.
+void evaluateSpheres(std::span<SphereTask> tasks);
+
+/// flatPlate, with the Jacobian only when `withJacobian` (otherwise load.jacobian is zero).
+AeroLoad flatPlateLoad(const Vec3& relativeWind, const Vec3& center, const Vec3& normal,
+                       const Vec3& axisA, const Vec3& axisB, const FlatPlateParams& params,
+                       const Fluid& fluid, bool withJacobian);
+
+}  // namespace detail
+
+}  // namespace gale

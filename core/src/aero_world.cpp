@@ -1,0 +1,483 @@
+#include "gale/core/aero_world.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include "aero_kernels.h"
+#include "gale/core/stabilise.h"
+
+namespace gale {
+
+struct AeroWorld::PreparedEntry {
+  detail::PreparedSphere sphere;
+  SphereDragParams params;
+  std::uint32_t refs = 0;
+};
+
+namespace {
+
+[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
+
+void requirePositive(double x, const char* what) {
+  if (!(x > 0.0) || !std::isfinite(x)) fail(std::string(what) + " must be finite and > 0");
+}
+
+void requireFinite(const Vec3& v, const char* what) {
+  if (!v.allFinite()) fail(std::string(what) + " is not finite");
+}
+
+// A finite non-zero vector scaled to unit length (by its largest component first, so neither a
+// huge nor a tiny vector over- or underflows).
+Vec3 unit(const Vec3& v, const char* what) {
+  requireFinite(v, what);
+  const double largest = v.cwiseAbs().maxCoeff();
+  if (!(largest > 0.0)) fail(std::string(what) + " must be non-zero");
+  return (v / largest).normalized();
+}
+
+void validateDrag(const std::optional<double>& cd) {
+  if (cd && (!(*cd >= 0.0) || !std::isfinite(*cd)))
+    fail("drag coefficient must be finite and >= 0");
+}
+
+void validatePlate(FlatPlateParams& p) {
+  requirePositive(p.sizeA, "plate size along axis a");
+  requirePositive(p.sizeB, "plate size along axis b");
+  if (!(p.zeroLiftDrag >= 0.0) || !std::isfinite(p.zeroLiftDrag))
+    fail("plate zero-lift drag must be finite and >= 0");
+  requirePositive(p.oswald, "plate Oswald efficiency");
+  if (!(p.stallAngle > 0.0 && p.stallAngle < 0.5 * std::numbers::pi))
+    fail("plate stall angle must be in (0, pi/2) rad");
+  requirePositive(p.stallWidth, "plate stall blend width");
+  p.stallWidth = std::min(p.stallWidth, 0.5 * p.stallAngle);
+  if (p.liftSlope && !std::isfinite(*p.liftSlope)) fail("plate lift slope must be finite");
+}
+
+// Checks `desc` and returns it with unit axes (and the plate's blend width limited).
+AeroBodyDesc normalised(const AeroBodyDesc& in) {
+  AeroBodyDesc d = in;
+  requireFinite(d.center, "primitive centre");
+  requirePositive(d.mass, "mass");
+  if (!d.inertia.allFinite()) fail("inertia is not finite");
+  if ((d.inertia - d.inertia.transpose()).norm() > 1e-9 * d.inertia.norm())
+    fail("inertia must be symmetric");
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(d.inertia, Eigen::EigenvaluesOnly);
+  if (!(eig.eigenvalues().minCoeff() > 0.0)) fail("inertia must be positive definite");
+  if (auto* s = std::get_if<SphereAero>(&d.primitive)) {
+    requirePositive(s->params.radius, "sphere radius");
+    validateDrag(s->params.dragCoefficient);
+  } else if (auto* c = std::get_if<CylinderAero>(&d.primitive)) {
+    requirePositive(c->params.radius, "cylinder radius");
+    requirePositive(c->params.length, "cylinder length");
+    validateDrag(c->params.dragCoefficient);
+    if (!c->alongSpin) c->axis = unit(c->axis, "cylinder axis");
+  } else {
+    auto& p = std::get<PlateAero>(d.primitive);
+    validatePlate(p.params);
+    p.normal = unit(p.normal, "plate normal");
+    requireFinite(p.axisA, "plate axis a");
+    const Vec3 inPlane = p.axisA - p.axisA.dot(p.normal) * p.normal;
+    if (!(inPlane.norm() > 1e-9 * p.axisA.norm())) fail("plate axis a must not lie along the normal");
+    p.axisA = unit(inPlane, "plate axis a");
+  }
+  return d;
+}
+
+bool sameSphere(const SphereDragParams& a, const SphereDragParams& b) {
+  return a.radius == b.radius && a.dragCoefficient == b.dragCoefficient && a.law == b.law &&
+         a.magnus == b.magnus;
+}
+
+}  // namespace
+
+// The evaluation loops. The arithmetic of each primitive lives in its kernel (sphere.cpp,
+// flat_plate.cpp); this is the orchestration: centre of force, relative wind, stabiliser.
+struct AeroPass {
+  using World = AeroWorld;
+  static constexpr std::size_t kBlock = 32;  // spheres evaluated together (evaluateSpheres)
+
+  static const BodyState& stateOf(std::span<const BodyState> states, BodyId body) {
+    if (body.index >= states.size())
+      fail("aerodynamic body reads state " + std::to_string(body.index) + " of " +
+           std::to_string(states.size()));
+    return states[body.index];
+  }
+
+  // V_rel = V_wind(p, t) - (v + omega x (p - com)).
+  static Vec3 relativeWind(const World& w, const BodyState& s, const Vec3& p, double t) {
+    return w.windAt(p, t) - s.linearVelocity - s.angularVelocity.cross(p - s.com);
+  }
+
+  // The general linearly implicit correction (any point, any Jacobian). Off the sphere fast
+  // path the Jacobian's dissipative part is used: lift and moving-centre terms are not
+  // symmetric and must not be amplified.
+  static Vec3 stabilised(const World& w, const AeroSample& sample, const BodyState& s,
+                         const World::MassProps& m, bool fullJacobian, double dt) {
+    const Mat3 rot = s.orientation.toRotationMatrix();
+    const Mat3 invInertiaWorld = rot * m.invInertia * rot.transpose();
+    const Mat3 k = pointInverseMass(m.invMass, invInertiaWorld, sample.load.point - s.com);
+    const Mat3 j = fullJacobian ? sample.load.jacobian : dissipativePart(sample.load.jacobian);
+    return stabilisedForce(sample.load.force, j, k, dt, w.settings_.gravity);
+  }
+
+  // Spheres [first, first + count) into samples/forces at the same positions.
+  static void spheres(const World& w, std::size_t first, std::size_t count,
+                      std::span<const BodyState> states, double t, double dt,
+                      AeroSample* samples, AppliedForce* forces, const BodyState* only) {
+    std::array<detail::SphereTask, kBlock> tasks;
+    for (std::size_t i = 0; i < count; ++i) {
+      const World::SphereBinding& b = w.spheres_[first + i];
+      const BodyState& s = only ? *only : stateOf(states, b.body);
+      AeroSample& out = samples[i];
+      out.body = b.body.index;
+      const Vec3 p = b.atOrigin ? s.position : Vec3(s.position + s.orientation * b.center);
+      out.relativeWind = relativeWind(w, s, p, t);
+      out.load.point = p;
+      detail::SphereTask& task = tasks[i];
+      task.sphere = &w.prepared_[b.prepared].sphere;
+      task.relativeWind = out.relativeWind;
+      task.spin = s.angularVelocity;
+      task.load = &out.load;
+    }
+    detail::evaluateSpheres(std::span(tasks.data(), count));
+    for (std::size_t i = 0; i < count; ++i) {
+      const World::SphereBinding& b = w.spheres_[first + i];
+      const BodyState& s = only ? *only : states[b.body.index];
+      const AeroSample& sample = samples[i];
+      Vec3 f = sample.load.force;
+      if (w.settings_.stabilise) {
+        if (sample.load.point == s.com) {
+          f = atCom(sample.load.force, tasks[i].jacobian, b.invMass, dt, w.settings_.gravity);
+        } else {
+          f = stabilised(w, sample, s, w.sphereMass_[first + i], true, dt);
+        }
+      }
+      forces[i] = {b.body, f, sample.load.point};
+    }
+  }
+
+  // At the COM the point's inverse effective mass is Id / m and the drag Jacobian a Id + b u u^T,
+  // so (Id + dt J K)^-1 has the closed form (Sherman-Morrison) (Id - beta / (alpha + beta) u u^T)
+  // / alpha with alpha = 1 + dt a / m, beta = dt b / m: the same force as stabilisedForce without
+  // forming or factoring a matrix, written with the one division 1 / (alpha (alpha + beta)).
+  static Vec3 atCom(const Vec3& force, const detail::SphereJacobian& j, double invMass,
+                    double dt, const Vec3& gravity) {
+    const double h = dt * invMass;
+    const double alpha = 1.0 + h * j.a, beta = h * j.b;
+    const Vec3 y = force - dt * (j.a * gravity + (j.b * j.u.dot(gravity)) * j.u);
+    const double d = 1.0 / (alpha * (alpha + beta));
+    return ((alpha + beta) * d) * y - (beta * d * j.u.dot(y)) * j.u;
+  }
+
+  static void cylinder(const World& w, std::size_t i, const BodyState& s, double t, double dt,
+                       AeroSample& out, AppliedForce& force) {
+    const World::CylinderBinding& b = w.cylinders_[i];
+    out.body = b.body.index;
+    const Vec3 p = s.position + s.orientation * b.center;
+    out.relativeWind = relativeWind(w, s, p, t);
+    Vec3 axis;
+    if (b.alongSpin) {
+      const double spin = s.angularVelocity.norm();
+      // Without spin the bounding cylinder lies across the flow and level (its largest area).
+      if (spin > 0.0) {
+        axis = s.angularVelocity / spin;
+      } else {
+        Vec3 across = out.relativeWind.cross(w.up_);
+        if (across.norm() < 1e-12) across = w.up_.unitOrthogonal();
+        axis = across.normalized();
+      }
+    } else {
+      axis = s.orientation * b.axis;
+    }
+    out.load = cylinderAero(out.relativeWind, p, axis, s.angularVelocity, b.cylinder,
+                            w.settings_.fluid);
+    const Vec3 f = w.settings_.stabilise ? stabilised(w, out, s, w.cylinderMass_[i], false, dt)
+                                         : out.load.force;
+    force = {b.body, f, out.load.point};
+  }
+
+  static void plate(const World& w, std::size_t i, const BodyState& s, double t, double dt,
+                    AeroSample& out, AppliedForce& force) {
+    const World::PlateBinding& b = w.plates_[i];
+    out.body = b.body.index;
+    const Mat3 rot = s.orientation.toRotationMatrix();
+    const Vec3 p = s.position + rot * b.center;
+    out.relativeWind = relativeWind(w, s, p, t);
+    const Vec3 n = rot * b.normal, a = rot * b.axisA, c = rot * b.axisB;
+    const Fluid& fluid = w.settings_.fluid;
+    // The first pass only finds the centre of pressure: no Jacobian.
+    const Vec3 cp = detail::flatPlateLoad(out.relativeWind, p, n, a, c, b.plate, fluid, false).point;
+    // Second pass with the normal velocity of the centre of pressure just found, so that
+    // pitching and rolling are damped where the force acts. The in-plane velocity that rotation
+    // adds there (a spinning disc's rim) slides the thin plate along itself and changes only
+    // skin friction, so it is left out.
+    const Vec3 extra = s.angularVelocity.cross(cp - p);
+    out.relativeWind -= n.dot(extra) * n;
+    out.load = detail::flatPlateLoad(out.relativeWind, p, n, a, c, b.plate, fluid, true);
+    out.load.point = cp;
+    const Vec3 f = w.settings_.stabilise ? stabilised(w, out, s, w.plateMass_[i], false, dt)
+                                         : out.load.force;
+    force = {b.body, f, out.load.point};
+  }
+};
+
+AeroWorld::AeroWorld(const AeroWorldSettings& settings) : settings_(settings) {
+  setFluid(settings.fluid);
+  setGravity(settings.gravity);
+  setUp(settings.up);
+}
+
+AeroWorld::~AeroWorld() = default;
+AeroWorld::AeroWorld(const AeroWorld&) = default;
+AeroWorld::AeroWorld(AeroWorld&&) noexcept = default;
+AeroWorld& AeroWorld::operator=(const AeroWorld&) = default;
+AeroWorld& AeroWorld::operator=(AeroWorld&&) noexcept = default;
+
+AeroWorld::Slot& AeroWorld::checked(AeroBodyId id) {
+  return const_cast<Slot&>(std::as_const(*this).checked(id));
+}
+
+const AeroWorld::Slot& AeroWorld::checked(AeroBodyId id) const {
+  if (!id.valid()) fail("null aerodynamic body handle");
+  if (id.index >= slots_.size()) fail("aerodynamic body handle from another world");
+  const Slot& slot = slots_[id.index];
+  if (!slot.live || slot.generation != id.generation)
+    fail("aerodynamic body " + std::to_string(id.index) + " was removed");
+  return slot;
+}
+
+bool AeroWorld::contains(AeroBodyId id) const {
+  return id.valid() && id.index < slots_.size() && slots_[id.index].live &&
+         slots_[id.index].generation == id.generation;
+}
+
+const AeroBodyDesc& AeroWorld::desc(AeroBodyId id) const { return checked(id).desc; }
+
+BodyId AeroWorld::body(AeroBodyId id) const {
+  const Slot& slot = checked(id);
+  switch (slot.kind) {
+    case Kind::Sphere: return spheres_[slot.index].body;
+    case Kind::Cylinder: return cylinders_[slot.index].body;
+    case Kind::Plate: return plates_[slot.index].body;
+  }
+  return {};
+}
+
+void AeroWorld::setBody(AeroBodyId id, BodyId body) {
+  if (!body.valid()) fail("an aerodynamic body needs a valid state index");
+  const Slot& slot = checked(id);
+  switch (slot.kind) {
+    case Kind::Sphere: spheres_[slot.index].body = body; break;
+    case Kind::Cylinder: cylinders_[slot.index].body = body; break;
+    case Kind::Plate: plates_[slot.index].body = body; break;
+  }
+}
+
+std::uint32_t AeroWorld::acquirePrepared(const SphereDragParams& params) {
+  if (!spheres_.empty()) {
+    const std::uint32_t last = spheres_.back().prepared;
+    if (sameSphere(prepared_[last].params, params)) {
+      ++prepared_[last].refs;
+      return last;
+    }
+  }
+  PreparedEntry entry{detail::prepareSphere(params, settings_.fluid), params, 1};
+  if (!freePrepared_.empty()) {
+    const std::uint32_t index = freePrepared_.back();
+    freePrepared_.pop_back();
+    prepared_[index] = entry;
+    return index;
+  }
+  prepared_.push_back(entry);
+  return static_cast<std::uint32_t>(prepared_.size() - 1);
+}
+
+void AeroWorld::releasePrepared(std::uint32_t index) {
+  if (--prepared_[index].refs == 0) freePrepared_.push_back(index);
+}
+
+AeroBodyId AeroWorld::add(BodyId body, const AeroBodyDesc& in) {
+  if (!body.valid()) fail("an aerodynamic body needs a valid state index");
+  AeroBodyDesc desc = normalised(in);
+  const MassProps mass{1.0 / desc.mass, desc.inertia.inverse()};
+  std::uint32_t slotIndex;
+  if (!freeSlots_.empty()) {
+    slotIndex = freeSlots_.back();
+    freeSlots_.pop_back();
+  } else {
+    slotIndex = static_cast<std::uint32_t>(slots_.size());
+    slots_.emplace_back();
+  }
+  Slot& slot = slots_[slotIndex];
+  if (const auto* s = std::get_if<SphereAero>(&desc.primitive)) {
+    SphereBinding b;
+    b.slot = slotIndex;
+    b.prepared = acquirePrepared(s->params);
+    b.body = body;
+    b.invMass = mass.invMass;
+    b.center = desc.center;
+    b.atOrigin = desc.center == Vec3::Zero();
+    slot.kind = Kind::Sphere;
+    slot.index = static_cast<std::uint32_t>(spheres_.size());
+    spheres_.push_back(b);
+    sphereMass_.push_back(mass);
+  } else if (const auto* c = std::get_if<CylinderAero>(&desc.primitive)) {
+    CylinderBinding b;
+    b.slot = slotIndex;
+    b.body = body;
+    b.center = desc.center;
+    b.cylinder = c->params;
+    b.alongSpin = c->alongSpin;
+    b.axis = c->axis;
+    slot.kind = Kind::Cylinder;
+    slot.index = static_cast<std::uint32_t>(cylinders_.size());
+    cylinders_.push_back(b);
+    cylinderMass_.push_back(mass);
+  } else {
+    const auto& p = std::get<PlateAero>(desc.primitive);
+    PlateBinding b;
+    b.slot = slotIndex;
+    b.body = body;
+    b.center = desc.center;
+    b.plate = p.params;
+    b.normal = p.normal;
+    b.axisA = p.axisA;
+    b.axisB = p.normal.cross(p.axisA);
+    slot.kind = Kind::Plate;
+    slot.index = static_cast<std::uint32_t>(plates_.size());
+    plates_.push_back(b);
+    plateMass_.push_back(mass);
+  }
+  slot.live = true;
+  slot.desc = std::move(desc);
+  ++live_;
+  scratch_.reserve(live_);
+  return AeroBodyId{slotIndex, slot.generation};
+}
+
+namespace {
+
+// Moves the last element of each parallel array into position i and drops the last; returns
+// the slot of the moved binding (or of the removed one when it was last).
+template <class Binding, class Mass>
+std::uint32_t eraseAt(std::vector<Binding>& bindings, std::vector<Mass>& masses, std::uint32_t i) {
+  bindings[i] = bindings.back();
+  masses[i] = masses.back();
+  bindings.pop_back();
+  masses.pop_back();
+  return i < bindings.size() ? bindings[i].slot : ~0u;
+}
+
+}  // namespace
+
+void AeroWorld::remove(AeroBodyId id) {
+  Slot& slot = checked(id);
+  std::uint32_t moved = ~0u;
+  switch (slot.kind) {
+    case Kind::Sphere:
+      releasePrepared(spheres_[slot.index].prepared);
+      moved = eraseAt(spheres_, sphereMass_, slot.index);
+      break;
+    case Kind::Cylinder: moved = eraseAt(cylinders_, cylinderMass_, slot.index); break;
+    case Kind::Plate: moved = eraseAt(plates_, plateMass_, slot.index); break;
+  }
+  if (moved != ~0u) slots_[moved].index = slot.index;
+  slot.live = false;
+  // A generation that would wrap to 0 (null) retires the slot instead of reusing it.
+  if (++slot.generation != 0) freeSlots_.push_back(id.index);
+  --live_;
+}
+
+void AeroWorld::setWind(const Wind& wind) {
+  wind_ = wind;
+  wind_.prepare(up_);
+  uniformWind_ = wind_.isUniform();
+}
+
+void AeroWorld::setFluid(const Fluid& fluid) {
+  if (!(fluid.density > 0.0) || !std::isfinite(fluid.density) || !(fluid.viscosity > 0.0) ||
+      !std::isfinite(fluid.viscosity))
+    fail("fluid density and viscosity must be finite and > 0");
+  settings_.fluid = fluid;
+  for (PreparedEntry& e : prepared_)
+    if (e.refs > 0) e.sphere = detail::prepareSphere(e.params, fluid);
+}
+
+void AeroWorld::setGravity(const Vec3& gravity) {
+  requireFinite(gravity, "gravity");
+  settings_.gravity = gravity;
+  updateUp();
+}
+
+void AeroWorld::setUp(std::optional<Vec3> up) {
+  if (up) *up = unit(*up, "up direction");
+  settings_.up = up;
+  updateUp();
+}
+
+void AeroWorld::updateUp() {
+  Vec3 up = Vec3::UnitZ();
+  if (settings_.up) {
+    up = *settings_.up;
+  } else if (settings_.gravity.cwiseAbs().maxCoeff() > 0.0) {
+    up = -unit(settings_.gravity, "gravity");
+  }
+  if (up != up_ || wind_.up() != up) {
+    up_ = up;
+    setWind(Wind(wind_));
+  }
+}
+
+Vec3 AeroWorld::windAt(const Vec3& p, double t) const {
+  return uniformWind_ ? wind_.velocity : wind_.at(p, t);
+}
+
+void AeroWorld::computeForces(std::span<const BodyState> states, double t, double dt,
+                              std::vector<AppliedForce>& forces,
+                              std::vector<AeroSample>* samples) const {
+  if (settings_.stabilise && (!(dt > 0.0) || !std::isfinite(dt)))
+    fail("time step must be finite and > 0");
+  std::vector<AeroSample>& out = samples ? *samples : scratch_;
+  out.resize(live_);
+  forces.resize(live_);
+  for (std::size_t first = 0; first < spheres_.size(); first += AeroPass::kBlock) {
+    const std::size_t count = std::min(AeroPass::kBlock, spheres_.size() - first);
+    AeroPass::spheres(*this, first, count, states, t, dt, out.data() + first,
+                      forces.data() + first, nullptr);
+  }
+  std::size_t k = spheres_.size();
+  for (std::size_t i = 0; i < cylinders_.size(); ++i, ++k)
+    AeroPass::cylinder(*this, i, AeroPass::stateOf(states, cylinders_[i].body), t, dt, out[k],
+                       forces[k]);
+  for (std::size_t i = 0; i < plates_.size(); ++i, ++k)
+    AeroPass::plate(*this, i, AeroPass::stateOf(states, plates_[i].body), t, dt, out[k],
+                    forces[k]);
+}
+
+AppliedForce AeroWorld::computeForce(AeroBodyId id, const BodyState& state, double t, double dt,
+                                     AeroSample* sample) const {
+  const Slot& slot = checked(id);
+  if (settings_.stabilise && (!(dt > 0.0) || !std::isfinite(dt)))
+    fail("time step must be finite and > 0");
+  AeroSample local;
+  AeroSample& out = sample ? *sample : local;
+  AppliedForce force;
+  switch (slot.kind) {
+    case Kind::Sphere:
+      AeroPass::spheres(*this, slot.index, 1, {}, t, dt, &out, &force, &state);
+      break;
+    case Kind::Cylinder: AeroPass::cylinder(*this, slot.index, state, t, dt, out, force); break;
+    case Kind::Plate: AeroPass::plate(*this, slot.index, state, t, dt, out, force); break;
+  }
+  return force;
+}
+
+}  // namespace gale
