@@ -1,0 +1,341 @@
+#pragma once
+/// \file
+/// Aerodynamics for rigid bodies a game created in its own Bullet world (header-only; the program
+/// links its own Bullet, single or double precision).
+///
+/// \code
+///   gale::BulletAero aero(world);                  // world: the game's btDiscreteDynamicsWorld
+///   gale::SphereAero sphere;
+///   sphere.params.radius = 0.11;                   // m
+///   gale::AeroBodyId ball = aero.attach(body, sphere);  // body: the game's btRigidBody
+///   aero.setWind(wind);
+///   for (;;) world.stepSimulation(frameDt, 10, 1.0 / 240.0);  // the game loop, unchanged
+///   aero.detach(ball);                             // before removeRigidBody / delete
+/// \endcode
+///
+/// Substeps: stepSimulation(dt, maxSubSteps, fixedTimeStep) runs zero or several internal steps
+/// and clears the applied forces once, at its end, so a force applied once before it acts on every
+/// substep with the velocity of the first. BulletAero instead works inside every substep, from the
+/// world's internal tick callbacks: the pre-tick callback reads the bodies' states, computes the
+/// forces for that substep (its own timeStep) and applies them with applyForce; the post-tick
+/// callback takes exactly those forces off again (to round-off), so what the game applied
+/// itself, and gravity, stay as Bullet left them. Time advances by each substep's timeStep.
+/// Nothing is needed around stepSimulation: the aerodynamics happen inside it.
+///
+/// Callbacks: the world has one pre-tick and one post-tick callback and one user-info pointer.
+/// The constructor keeps the game's callbacks and calls them from its own, in every substep (the
+/// game's pre-tick before the aerodynamic forces are computed, its post-tick after they are taken
+/// off); getWorldUserInfo() keeps the game's value. The destructor puts the game's callbacks back.
+/// Install your own callbacks before constructing BulletAero: setInternalTickCallback called
+/// later replaces BulletAero's (installed() tells).
+///
+/// Frames: Bullet's body frame is the centre-of-mass frame along the principal axes of the
+/// inertia, and that frame (getCenterOfMassTransform) is the reference frame of gale's
+/// aerodynamics: a primitive's centre and axes are given in it, and BodyState::position ==
+/// BodyState::com. Mass (1 / getInvMass) and inertia (diag(1 / getInvInertiaDiagLocal)) are read
+/// at attach(). A stock btDiscreteDynamicsWorld limits a body's turn in one substep to pi/4 rad
+/// (btTransformUtil's ANGULAR_MOTION_THRESHOLD): spin slower than pi / (4 fixedTimeStep) rad/s.
+///
+/// Sleeping: a sleeping (deactivated) body ignores forces and does not move. In each substep a
+/// sleeping body is woken (activate) when the relative wind at any of its primitives is faster
+/// than wakeSpeed() (0.1 m/s by default), and otherwise skipped (no force, left asleep). Bullet
+/// adds gravity once per stepSimulation, only to the bodies awake at its start, so a body woken
+/// here whose force accumulator is still empty also gets its gravity (applyGravity) for the rest
+/// of that call. Bodies the game set to DISABLE_SIMULATION are never woken and get no force; for
+/// DISABLE_DEACTIVATION bodies nothing of this applies.
+///
+/// Lifetimes: the world must outlive this object (the destructor restores its callbacks); at
+/// most one BulletAero per world. Detach a body before removing it from the world or deleting it.
+/// Never destroy a BulletAero from inside stepSimulation (a tick callback).
+///
+/// Precision: btScalar may be float or double; every value crossing to and from Bullet is
+/// converted explicitly. gale computes in double either way. World gravity (getGravity) is read
+/// in every substep; per-body gravity (btRigidBody::setGravity) is not seen by the stabiliser.
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "gale/core/aero_world.h"
+
+namespace gale {
+
+class BulletAero;
+
+namespace bullet_detail {
+
+inline Vec3 toVec3(const btVector3& v) {
+  return Vec3(static_cast<double>(v.x()), static_cast<double>(v.y()), static_cast<double>(v.z()));
+}
+
+inline btVector3 toBt(const Vec3& v) {
+  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
+                   static_cast<btScalar>(v.z()));
+}
+
+/// The state of a Bullet body in its centre-of-mass frame.
+inline BodyState stateOf(const btRigidBody& body) {
+  const btTransform& t = body.getCenterOfMassTransform();
+  const btQuaternion q = t.getRotation();  // (x, y, z, w)
+  BodyState s;
+  s.com = toVec3(t.getOrigin());
+  s.position = s.com;
+  s.orientation = Quat(static_cast<double>(q.w()), static_cast<double>(q.x()),
+                       static_cast<double>(q.y()), static_cast<double>(q.z()))
+                      .normalized();
+  s.linearVelocity = toVec3(body.getLinearVelocity());
+  s.angularVelocity = toVec3(body.getAngularVelocity());
+  return s;
+}
+
+/// Reads the world's tick callbacks, which btDynamicsWorld keeps protected and has no getter
+/// for: a pointer to a protected member may be formed through a derived class.
+struct TickCallbacks : btDynamicsWorld {
+  static btInternalTickCallback pre(const btDynamicsWorld& world) {
+    return world.*(&TickCallbacks::m_internalPreTickCallback);
+  }
+  static btInternalTickCallback post(const btDynamicsWorld& world) {
+    return world.*(&TickCallbacks::m_internalTickCallback);
+  }
+};
+
+/// Which BulletAero serves which world. The callbacks find their object here, because the
+/// world's one user-info pointer belongs to the game.
+struct Registry {
+  std::mutex mutex;
+  std::vector<std::pair<const btDynamicsWorld*, BulletAero*>> entries;
+
+  static Registry& instance() {
+    static Registry registry;
+    return registry;
+  }
+  auto find(const btDynamicsWorld* world) {
+    return std::find_if(entries.begin(), entries.end(),
+                        [world](const auto& e) { return e.first == world; });
+  }
+  BulletAero* lookup(const btDynamicsWorld* world) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto at = find(world);
+    return at == entries.end() ? nullptr : at->second;
+  }
+};
+
+}  // namespace bullet_detail
+
+/// Attaches gale's aerodynamics (an AeroWorld it owns) to rigid bodies of a game's own
+/// btDiscreteDynamicsWorld. Not copyable or movable (the world's callbacks find it by address).
+/// Used from the thread that steps the world.
+class BulletAero {
+ public:
+  /// Installs the tick callbacks on `world`, keeping the game's (see the file comment).
+  /// `settings`: fluid, up direction, stabilisation; its gravity is replaced by the world's in
+  /// every substep. Throws std::invalid_argument when `world` already has a BulletAero.
+  explicit BulletAero(btDiscreteDynamicsWorld& world, const AeroWorldSettings& settings = {})
+      : world_(world), aero_(settings) {
+    bullet_detail::Registry& registry = bullet_detail::Registry::instance();
+    {
+      const std::lock_guard<std::mutex> lock(registry.mutex);
+      if (registry.find(&world) != registry.entries.end())
+        throw std::invalid_argument("BulletAero: this Bullet world already has a BulletAero");
+      registry.entries.emplace_back(&world, this);
+    }
+    gamePre_ = bullet_detail::TickCallbacks::pre(world);
+    gamePost_ = bullet_detail::TickCallbacks::post(world);
+    // setInternalTickCallback also sets the user info: hand it the game's own back.
+    world.setInternalTickCallback(&BulletAero::preTick, world.getWorldUserInfo(), true);
+    world.setInternalTickCallback(&BulletAero::postTick, world.getWorldUserInfo(), false);
+  }
+
+  /// Puts the game's tick callbacks back (where BulletAero's are still installed).
+  ~BulletAero() {
+    if (bullet_detail::TickCallbacks::pre(world_) == &BulletAero::preTick)
+      world_.setInternalTickCallback(gamePre_, world_.getWorldUserInfo(), true);
+    if (bullet_detail::TickCallbacks::post(world_) == &BulletAero::postTick)
+      world_.setInternalTickCallback(gamePost_, world_.getWorldUserInfo(), false);
+    bullet_detail::Registry& registry = bullet_detail::Registry::instance();
+    const std::lock_guard<std::mutex> lock(registry.mutex);
+    registry.entries.erase(registry.find(&world_));
+  }
+
+  BulletAero(const BulletAero&) = delete;
+  BulletAero& operator=(const BulletAero&) = delete;
+
+  /// Attaches a primitive to `body`, a dynamic body (finite mass and inertia) of this world.
+  /// `center` (m) is the primitive's centre in Bullet's body frame (COM origin, principal axes);
+  /// the primitive's axes are in that frame too. Mass and inertia are read now: after
+  /// setMassProps, detach and attach again. A body may carry several primitives. Throws
+  /// std::invalid_argument for a static or kinematic body, a zero inverse inertia (a body made
+  /// without calculateLocalInertia), or what AeroWorld::add rejects.
+  AeroBodyId attach(btRigidBody& body, const AeroPrimitive& primitive,
+                    const Vec3& center = Vec3::Zero()) {
+    if (body.isStaticOrKinematicObject() || !(body.getInvMass() > btScalar(0)))
+      throw std::invalid_argument("BulletAero::attach: the body is static or kinematic");
+    const Vec3 invInertia = bullet_detail::toVec3(body.getInvInertiaDiagLocal());
+    if (!(invInertia.minCoeff() > 0.0))
+      throw std::invalid_argument(
+          "BulletAero::attach: the body has an infinite moment of inertia (zero inverse inertia)");
+    const AeroBodyDesc desc{primitive, center, 1.0 / static_cast<double>(body.getInvMass()),
+                            Mat3(invInertia.cwiseInverse().asDiagonal())};
+    // The state table is indexed by the handle's slot, known once the body is added.
+    const AeroBodyId id = aero_.add(BodyId{0}, desc);
+    aero_.setBody(id, BodyId{id.index});
+    if (bodies_.size() <= id.index) {
+      bodies_.resize(id.index + 1, nullptr);
+      states_.resize(id.index + 1);
+    }
+    bodies_[id.index] = &body;
+    return id;
+  }
+
+  /// Detaches a primitive; its handle never becomes valid again. Call it outside
+  /// stepSimulation, or from the game's own tick callbacks. Throws std::invalid_argument for a
+  /// null, detached or foreign handle.
+  void detach(AeroBodyId id) {
+    aero_.remove(id);
+    bodies_[id.index] = nullptr;
+  }
+
+  /// True while `id` is attached.
+  bool attached(AeroBodyId id) const { return aero_.contains(id); }
+  /// The Bullet body of an attached primitive. Throws like detach().
+  btRigidBody& body(AeroBodyId id) const {
+    aero_.body(id);  // validates the handle
+    return *bodies_[id.index];
+  }
+  /// Number of attached primitives.
+  std::size_t size() const { return aero_.size(); }
+
+  /// Simulated time (s) the next substep evaluates the wind at: the sum of the timeStep of every
+  /// substep since construction or the last setTime().
+  double time() const { return time_; }
+  void setTime(double t) { time_ = t; }
+  /// Internal substeps seen since construction.
+  std::uint64_t substeps() const { return substeps_; }
+
+  /// Relative wind speed (m/s, >= 0) above which a sleeping body is woken.
+  double wakeSpeed() const { return wakeSpeed_; }
+  void setWakeSpeed(double speed) {
+    if (!(speed >= 0.0) || !std::isfinite(speed))
+      throw std::invalid_argument("BulletAero::setWakeSpeed: speed must be finite and >= 0 (m/s)");
+    wakeSpeed_ = speed;
+  }
+
+  /// True while both of BulletAero's tick callbacks are the world's (nobody replaced them).
+  bool installed() const {
+    return bullet_detail::TickCallbacks::pre(world_) == &BulletAero::preTick &&
+           bullet_detail::TickCallbacks::post(world_) == &BulletAero::postTick;
+  }
+
+  /// The wind (m/s, world), from the next substep on.
+  void setWind(const Wind& wind) { aero_.setWind(wind); }
+  /// The fluid (density kg/m^3, viscosity Pa s), from the next substep on.
+  void setFluid(const Fluid& fluid) { aero_.setFluid(fluid); }
+  /// The up direction for wind shear and turbulence; empty: against the world's gravity.
+  void setUp(std::optional<Vec3> up) { aero_.setUp(up); }
+  /// Linearly implicit forces (on by default; docs/aerodynamics.md, "Stability").
+  void setStabilise(bool stabilise) { aero_.setStabilise(stabilise); }
+  /// The aerodynamic world, for reading (wind, fluid, settings, descriptions).
+  const AeroWorld& aero() const { return aero_; }
+
+  /// The forces (N at world points, m) computed in the last substep, one per primitive,
+  /// including those not applied (sleeping body, non-finite). AppliedForce::body.index is the
+  /// primitive's AeroBodyId::index.
+  std::span<const AppliedForce> lastForces() const { return forces_; }
+  /// Forces not handed to Bullet because they were not finite, since construction.
+  std::uint64_t nonFiniteForces() const { return nonFinite_; }
+
+ private:
+  /// A force applied in the current substep, kept to be taken off again.
+  struct Pushed {
+    btRigidBody* body;
+    btVector3 force;     ///< N, world.
+    btVector3 relative;  ///< Point of application minus the COM (m, world axes).
+  };
+
+  static void preTick(btDynamicsWorld* world, btScalar timeStep) {
+    BulletAero* self = bullet_detail::Registry::instance().lookup(world);
+    if (!self) return;
+    if (self->gamePre_) self->gamePre_(world, timeStep);
+    self->beginSubstep(static_cast<double>(timeStep));
+  }
+
+  static void postTick(btDynamicsWorld* world, btScalar timeStep) {
+    BulletAero* self = bullet_detail::Registry::instance().lookup(world);
+    if (!self) return;
+    self->endSubstep(static_cast<double>(timeStep));
+    if (self->gamePost_) self->gamePost_(world, timeStep);
+  }
+
+  void beginSubstep(double dt) {
+    const Vec3 gravity = bullet_detail::toVec3(world_.getGravity());
+    if (gravity != aero_.settings().gravity) aero_.setGravity(gravity);
+    for (std::size_t i = 0; i < bodies_.size(); ++i)
+      if (bodies_[i]) states_[i] = bullet_detail::stateOf(*bodies_[i]);
+    aero_.computeForces(states_, time_, dt, forces_, &samples_);
+    wakeWindyBodies();
+    applyForces();
+  }
+
+  void endSubstep(double dt) {
+    // The same force at the same arm, negated: the torque term is negated exactly too.
+    for (const Pushed& p : pushed_) p.body->applyForce(-p.force, p.relative);
+    pushed_.clear();
+    time_ += dt;
+    ++substeps_;
+  }
+
+  // Before any force is applied, so that every primitive of a body woken here pushes it.
+  void wakeWindyBodies() {
+    const double wake2 = wakeSpeed_ * wakeSpeed_;
+    for (std::size_t k = 0; k < forces_.size(); ++k) {
+      btRigidBody& body = *bodies_[forces_[k].body.index];
+      if (body.getActivationState() != ISLAND_SLEEPING ||
+          !(samples_[k].relativeWind.squaredNorm() > wake2))
+        continue;
+      // An empty accumulator means the body slept through this call's applyGravity (one that
+      // fell asleep during this call still holds its gravity).
+      const bool missedGravity = body.getTotalForce().isZero();
+      body.activate(true);
+      if (missedGravity) body.applyGravity();
+    }
+  }
+
+  void applyForces() {
+    for (const AppliedForce& f : forces_) {
+      btRigidBody& body = *bodies_[f.body.index];
+      if (!body.isActive()) continue;  // asleep or DISABLE_SIMULATION: ignores forces
+      if (!f.force.allFinite() || !f.point.allFinite()) {
+        ++nonFinite_;
+        continue;
+      }
+      const Pushed p{&body, bullet_detail::toBt(f.force),
+                     bullet_detail::toBt(f.point) - body.getCenterOfMassPosition()};
+      body.applyForce(p.force, p.relative);
+      pushed_.push_back(p);
+    }
+  }
+
+  btDiscreteDynamicsWorld& world_;
+  btInternalTickCallback gamePre_ = nullptr;
+  btInternalTickCallback gamePost_ = nullptr;
+  AeroWorld aero_;
+  std::vector<btRigidBody*> bodies_;  ///< By handle slot; null where nothing is attached.
+  std::vector<BodyState> states_;     ///< By handle slot (holes are never read).
+  std::vector<AppliedForce> forces_;
+  std::vector<AeroSample> samples_;
+  std::vector<Pushed> pushed_;
+  double time_ = 0.0;
+  double wakeSpeed_ = 0.1;
+  std::uint64_t substeps_ = 0;
+  std::uint64_t nonFinite_ = 0;
+};
+
+}  // namespace gale
