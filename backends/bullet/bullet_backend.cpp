@@ -308,7 +308,8 @@ void BulletBackend::doSetGround(const GroundDesc& ground) {
   Impl& m = *impl_;
   m.contactFriction = ground.friction;
   m.contactRestitution = ground.restitution;
-  m.groundShape = std::make_unique<btStaticPlaneShape>(btVector3(0.0, 0.0, 1.0), ground.height);
+  // The plane p . up = height, solid below.
+  m.groundShape = std::make_unique<btStaticPlaneShape>(toBt(ground.up), ground.height);
   btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, m.groundShape.get());
   m.groundBody = std::make_unique<btRigidBody>(info);
   m.applyMaterial(*m.groundBody);

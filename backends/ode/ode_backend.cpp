@@ -366,8 +366,9 @@ void OdeBackend::doSetGravity(const Vec3& gravity) {
 
 void OdeBackend::doSetGround(const GroundDesc& ground) {
   ensureThreadData();
-  // Plane a x + b y + c z = d with a unit normal: z = height, solid below.
-  impl_->ground = dCreatePlane(impl_->space, 0.0, 0.0, 1.0, ground.height);
+  // Plane a x + b y + c z = d with the unit normal `up`: p . up = height, solid below.
+  const Vec3& n = ground.up;
+  impl_->ground = dCreatePlane(impl_->space, n.x(), n.y(), n.z(), ground.height);
   impl_->groundSurface = Surface{ground.friction, ground.restitution};
 }
 

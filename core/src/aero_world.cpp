@@ -13,6 +13,7 @@
 
 #include "aero_kernels.h"
 #include "gale/core/stabilise.h"
+#include "validate.h"
 
 namespace gale {
 
@@ -24,24 +25,10 @@ struct AeroWorld::PreparedEntry {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
-
-void requirePositive(double x, const char* what) {
-  if (!(x > 0.0) || !std::isfinite(x)) fail(std::string(what) + " must be finite and > 0");
-}
-
-void requireFinite(const Vec3& v, const char* what) {
-  if (!v.allFinite()) fail(std::string(what) + " is not finite");
-}
-
-// A finite non-zero vector scaled to unit length (by its largest component first, so neither a
-// huge nor a tiny vector over- or underflows).
-Vec3 unit(const Vec3& v, const char* what) {
-  requireFinite(v, what);
-  const double largest = v.cwiseAbs().maxCoeff();
-  if (!(largest > 0.0)) fail(std::string(what) + " must be non-zero");
-  return (v / largest).normalized();
-}
+using validate::fail;
+using validate::requireFinite;
+using validate::requirePositive;
+constexpr auto unit = validate::unitDirection;
 
 void validateDrag(const std::optional<double>& cd) {
   if (cd && (!(*cd >= 0.0) || !std::isfinite(*cd)))
@@ -65,12 +52,7 @@ void validatePlate(FlatPlateParams& p) {
 AeroBodyDesc normalised(const AeroBodyDesc& in) {
   AeroBodyDesc d = in;
   requireFinite(d.center, "primitive centre");
-  requirePositive(d.mass, "mass");
-  if (!d.inertia.allFinite()) fail("inertia is not finite");
-  if ((d.inertia - d.inertia.transpose()).norm() > 1e-9 * d.inertia.norm())
-    fail("inertia must be symmetric");
-  Eigen::SelfAdjointEigenSolver<Mat3> eig(d.inertia, Eigen::EigenvaluesOnly);
-  if (!(eig.eigenvalues().minCoeff() > 0.0)) fail("inertia must be positive definite");
+  validate::requireMassProperties(d.mass, d.inertia);
   if (auto* s = std::get_if<SphereAero>(&d.primitive)) {
     requirePositive(s->params.radius, "sphere radius");
     validateDrag(s->params.dragCoefficient);

@@ -10,18 +10,14 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "validate.h"
+
 namespace gale {
 namespace {
 
-[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
-
-void requireFinite(const Vec3& v, const char* what) {
-  if (!v.allFinite()) fail(std::string(what) + " is not finite");
-}
-
-void requirePositive(double x, const char* what) {
-  if (!(x > 0.0) || !std::isfinite(x)) fail(std::string(what) + " must be finite and > 0");
-}
+using validate::fail;
+using validate::requireFinite;
+using validate::requirePositive;
 
 void validateShape(const Shape& s) {
   requireFinite(s.center, "shape centre");
@@ -67,7 +63,9 @@ void Backend::setGround(const GroundDesc& ground) {
     fail("ground friction must be finite and >= 0");
   if (!(ground.restitution >= 0.0 && ground.restitution <= 1.0))
     fail("ground restitution must be in [0, 1]");
-  doSetGround(ground);
+  GroundDesc plane = ground;
+  plane.up = validate::unitDirection(ground.up, "ground up direction");
+  doSetGround(plane);
   hasGround_ = true;
 }
 
@@ -80,12 +78,7 @@ BodyId Backend::createBody(const BodyDesc& d) {
   if (!d.orientation.coeffs().allFinite() || std::abs(d.orientation.norm() - 1.0) > 1e-6)
     fail("body orientation must be a unit quaternion");
   if (!d.isStatic) {
-    requirePositive(d.mass, "mass");
-    if (!d.inertia.allFinite()) fail("inertia is not finite");
-    if ((d.inertia - d.inertia.transpose()).norm() > 1e-9 * d.inertia.norm())
-      fail("inertia must be symmetric");
-    Eigen::SelfAdjointEigenSolver<Mat3> eig(d.inertia, Eigen::EigenvaluesOnly);
-    if (!(eig.eigenvalues().minCoeff() > 0.0)) fail("inertia must be positive definite");
+    validate::requireMassProperties(d.mass, d.inertia);
   }
   const std::uint32_t slot = nextBodySlot();
   doCreateBody(d, slot);
@@ -158,12 +151,7 @@ JointId Backend::createHingeJoint(BodyId a, BodyId b, const Vec3& worldAnchor,
                                   const Vec3& worldAxis, std::optional<HingeLimits> limits) {
   checkJointBodies(a, b);
   requireFinite(worldAnchor, "hinge anchor");
-  requireFinite(worldAxis, "hinge axis");
-  // Scaled by its largest component first, so that neither a huge nor a tiny axis over- or
-  // underflows on the way to unit length.
-  const double largest = worldAxis.cwiseAbs().maxCoeff();
-  if (!(largest > 0.0)) fail("hinge axis must be non-zero");
-  const Vec3 axis = (worldAxis / largest).normalized();
+  const Vec3 axis = validate::unitDirection(worldAxis, "hinge axis");
   if (limits) {
     constexpr double pi = std::numbers::pi;
     if (!std::isfinite(limits->lower) || !std::isfinite(limits->upper))

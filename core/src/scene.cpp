@@ -103,7 +103,12 @@ BodyDesc toBodyDesc(const BodySpec& b) {
 
 void buildScene(const Scene& scene, Backend& backend) {
   backend.setGravity(scene.world.gravity);
-  if (scene.world.ground) backend.setGround(*scene.world.ground);
+  if (scene.world.ground) {
+    // Horizontal in the scene's own sense: across its gravity (z = height for the default).
+    GroundDesc ground = *scene.world.ground;
+    if (scene.world.gravity.cwiseAbs().maxCoeff() > 0.0) ground.up = -scene.world.gravity;
+    backend.setGround(ground);
+  }
   for (const BodySpec& b : scene.bodies) backend.createBody(toBodyDesc(b));
   for (const JointSpec& j : scene.joints) {
     const BodyId a{static_cast<std::uint32_t>(j.body1)};

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -204,6 +205,40 @@ TEST_P(SimulationRuntime, BadBodiesLeaveNothingBehind) {
   EXPECT_EQ(sim.backend().liveBodyCount(), 1u);
   EXPECT_EQ(sim.aero().size(), 1u);
   sim.step(kDt);
+}
+
+// The same scene in a Y-up world (everything rotated by -90 degrees about x, which takes +Z to
+// +Y): the flight is the rotated flight, wind shear and the ground included.
+TEST_P(SimulationRuntime, AYUpSceneFliesTheRotatedFlight) {
+  const Mat3 r = Eigen::AngleAxisd(-0.5 * std::numbers::pi, Vec3::UnitX()).toRotationMatrix();
+  Scene zUp = windyScene();
+  zUp.world.wind.shear.profile = WindShear::Profile::PowerLaw;
+  zUp.world.ground = GroundDesc{};
+  zUp.bodies[0] = ball("a", Vec3(0, 0, 2), Vec3(12, 1, 6));
+  Scene yUp = zUp;
+  yUp.world.gravity = r * zUp.world.gravity;
+  yUp.world.wind.velocity = r * zUp.world.wind.velocity;
+  BodySpec& b = yUp.bodies[0];
+  b.position = r * b.position;
+  b.linearVelocity = r * b.linearVelocity;
+  b.angularVelocity = r * b.angularVelocity;
+  b.orientation = Quat(r);
+  auto e1 = make(), e2 = make();
+  Simulation a(zUp, *e1), c(yUp, *e2);
+  double worst = 0.0;
+  for (int i = 0; i < 60; ++i) {  // 1 s of flight, before it lands
+    a.step(kDt);
+    c.step(kDt);
+    worst = std::max(worst, (r * a.states()[0].com - c.states()[0].com).norm());
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(a.states()[0].com.z(), 0.5);  // still in the air
+  for (int i = 0; i < 240; ++i) {  // it lands and rolls on the ground
+    a.step(kDt);
+    c.step(kDt);
+  }
+  EXPECT_NEAR(a.states()[0].com.z(), 0.05, 1e-3);
+  EXPECT_NEAR(c.states()[0].com.y(), 0.05, 1e-3);  // resting on the Y-up ground
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, SimulationRuntime, ::testing::ValuesIn(availableBackends()),

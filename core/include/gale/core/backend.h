@@ -40,11 +40,14 @@ struct BodyDesc {
   bool isStatic = false;                    ///< Never moves; collides only.
 };
 
-/// A horizontal ground plane z = height with contact properties.
+/// A horizontal ground plane {p : p . up = height}, solid below, with contact properties.
 struct GroundDesc {
-  double height = 0.0;       ///< m.
+  double height = 0.0;       ///< m, along `up`.
   double friction = 0.5;     ///< Coulomb friction coefficient (dimensionless, >= 0).
   double restitution = 0.0;  ///< Coefficient of restitution (dimensionless, 0..1).
+  /// The world's up direction, the plane's outward normal (any finite non-zero length,
+  /// normalised by setGround). buildScene sets it against the scene's gravity.
+  Vec3 up = Vec3::UnitZ();
 };
 
 /// Stops of a hinge joint: its angle stays within [lower, upper] (rad).
@@ -92,7 +95,8 @@ class Backend {
   /// Sets world gravity (m/s^2). Default (0, 0, -9.81).
   void setGravity(const Vec3& gravity);
 
-  /// Adds the ground plane. At most once. Throws std::invalid_argument on bad values.
+  /// Adds the ground plane (GroundDesc::up is normalised first). At most once. Throws
+  /// std::invalid_argument on bad values.
   void setGround(const GroundDesc& ground);
 
   // --- Bodies ---------------------------------------------------------------------------------
