@@ -55,15 +55,13 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <mutex>
-#include <optional>
-#include <span>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
+#include "gale/core/aero_attachments.h"
 #include "gale/core/aero_world.h"
 
 namespace gale {
@@ -132,14 +130,18 @@ struct Registry {
 
 /// Attaches gale's aerodynamics (an AeroWorld it owns) to rigid bodies of a game's own
 /// btDiscreteDynamicsWorld. Not copyable or movable (the world's callbacks find it by address).
-/// Used from the thread that steps the world.
-class BulletAero {
+/// Used from the thread that steps the world. The members it shares with OdeAero (detach,
+/// attached, size, time, wakeSpeed, setWind, setFluid, setUp, setStabilise, aero, lastForces,
+/// nonFiniteForces) are AeroAttachments'; for BulletAero a step there is one internal substep
+/// (its timeStep), and "the engine" is Bullet. Call detach() outside stepSimulation, or from
+/// the game's own tick callbacks.
+class BulletAero : public AeroAttachments<btRigidBody*> {
  public:
   /// Installs the tick callbacks on `world`, keeping the game's (see the file comment).
   /// `settings`: fluid, up direction, stabilisation; its gravity is replaced by the world's in
   /// every substep. Throws std::invalid_argument when `world` already has a BulletAero.
   explicit BulletAero(btDiscreteDynamicsWorld& world, const AeroWorldSettings& settings = {})
-      : world_(world), aero_(settings) {
+      : AeroAttachments("BulletAero", settings), world_(world) {
     bullet_detail::Registry& registry = bullet_detail::Registry::instance();
     {
       const std::lock_guard<std::mutex> lock(registry.mutex);
@@ -182,75 +184,21 @@ class BulletAero {
     if (!(invInertia.minCoeff() > 0.0))
       throw std::invalid_argument(
           "BulletAero::attach: the body has an infinite moment of inertia (zero inverse inertia)");
-    const AeroBodyDesc desc{primitive, center, 1.0 / static_cast<double>(body.getInvMass()),
-                            Mat3(invInertia.cwiseInverse().asDiagonal())};
-    // The state table is indexed by the handle's slot, known once the body is added.
-    const AeroBodyId id = aero_.add(BodyId{0}, desc);
-    aero_.setBody(id, BodyId{id.index});
-    if (bodies_.size() <= id.index) {
-      bodies_.resize(id.index + 1, nullptr);
-      states_.resize(id.index + 1);
-    }
-    bodies_[id.index] = &body;
-    return id;
+    return attachBody(&body,
+                      AeroBodyDesc{primitive, center, 1.0 / static_cast<double>(body.getInvMass()),
+                                   Mat3(invInertia.cwiseInverse().asDiagonal())});
   }
 
-  /// Detaches a primitive; its handle never becomes valid again. Call it outside
-  /// stepSimulation, or from the game's own tick callbacks. Throws std::invalid_argument for a
-  /// null, detached or foreign handle.
-  void detach(AeroBodyId id) {
-    aero_.remove(id);
-    bodies_[id.index] = nullptr;
-  }
-
-  /// True while `id` is attached.
-  bool attached(AeroBodyId id) const { return aero_.contains(id); }
   /// The Bullet body of an attached primitive. Throws like detach().
-  btRigidBody& body(AeroBodyId id) const {
-    aero_.body(id);  // validates the handle
-    return *bodies_[id.index];
-  }
-  /// Number of attached primitives.
-  std::size_t size() const { return aero_.size(); }
-
-  /// Simulated time (s) the next substep evaluates the wind at: the sum of the timeStep of every
-  /// substep since construction or the last setTime().
-  double time() const { return time_; }
-  void setTime(double t) { time_ = t; }
+  btRigidBody& body(AeroBodyId id) const { return *engineBody(id); }
   /// Internal substeps seen since construction.
   std::uint64_t substeps() const { return substeps_; }
-
-  /// Relative wind speed (m/s, >= 0) above which a sleeping body is woken.
-  double wakeSpeed() const { return wakeSpeed_; }
-  void setWakeSpeed(double speed) {
-    if (!(speed >= 0.0) || !std::isfinite(speed))
-      throw std::invalid_argument("BulletAero::setWakeSpeed: speed must be finite and >= 0 (m/s)");
-    wakeSpeed_ = speed;
-  }
 
   /// True while both of BulletAero's tick callbacks are the world's (nobody replaced them).
   bool installed() const {
     return bullet_detail::TickCallbacks::pre(world_) == &BulletAero::preTick &&
            bullet_detail::TickCallbacks::post(world_) == &BulletAero::postTick;
   }
-
-  /// The wind (m/s, world), from the next substep on.
-  void setWind(const Wind& wind) { aero_.setWind(wind); }
-  /// The fluid (density kg/m^3, viscosity Pa s), from the next substep on.
-  void setFluid(const Fluid& fluid) { aero_.setFluid(fluid); }
-  /// The up direction for wind shear and turbulence; empty: against the world's gravity.
-  void setUp(std::optional<Vec3> up) { aero_.setUp(up); }
-  /// Linearly implicit forces (on by default; docs/aerodynamics.md, "Stability").
-  void setStabilise(bool stabilise) { aero_.setStabilise(stabilise); }
-  /// The aerodynamic world, for reading (wind, fluid, settings, descriptions).
-  const AeroWorld& aero() const { return aero_; }
-
-  /// The forces (N at world points, m) computed in the last substep, one per primitive,
-  /// including those not applied (sleeping body, non-finite). AppliedForce::body.index is the
-  /// primitive's AeroBodyId::index.
-  std::span<const AppliedForce> lastForces() const { return forces_; }
-  /// Forces not handed to Bullet because they were not finite, since construction.
-  std::uint64_t nonFiniteForces() const { return nonFinite_; }
 
  private:
   /// A force applied in the current substep, kept to be taken off again.
@@ -275,67 +223,44 @@ class BulletAero {
   }
 
   void beginSubstep(double dt) {
-    const Vec3 gravity = bullet_detail::toVec3(world_.getGravity());
-    if (gravity != aero_.settings().gravity) aero_.setGravity(gravity);
-    for (std::size_t i = 0; i < bodies_.size(); ++i)
-      if (bodies_[i]) states_[i] = bullet_detail::stateOf(*bodies_[i]);
-    aero_.computeForces(states_, time_, dt, forces_, &samples_);
-    wakeWindyBodies();
-    applyForces();
+    computeStepForces(bullet_detail::toVec3(world_.getGravity()), dt,
+                      [](btRigidBody* body) { return bullet_detail::stateOf(*body); });
+    wakeWindyBodies(
+        [](btRigidBody* body) { return body->getActivationState() == ISLAND_SLEEPING; }, wake);
+    // Asleep or DISABLE_SIMULATION: the body ignores forces.
+    handOverForces([](btRigidBody* body) { return body->isActive(); },
+                   [this](btRigidBody* body, const AppliedForce& f) { applyForce(*body, f); });
   }
 
   void endSubstep(double dt) {
     // The same force at the same arm, negated: the torque term is negated exactly too.
     for (const Pushed& p : pushed_) p.body->applyForce(-p.force, p.relative);
     pushed_.clear();
-    time_ += dt;
+    advanceTime(dt);
     ++substeps_;
   }
 
-  // Before any force is applied, so that every primitive of a body woken here pushes it.
-  void wakeWindyBodies() {
-    const double wake2 = wakeSpeed_ * wakeSpeed_;
-    for (std::size_t k = 0; k < forces_.size(); ++k) {
-      btRigidBody& body = *bodies_[forces_[k].body.index];
-      if (body.getActivationState() != ISLAND_SLEEPING ||
-          !(samples_[k].relativeWind.squaredNorm() > wake2))
-        continue;
-      // An empty accumulator means the body slept through this call's applyGravity (one that
-      // fell asleep during this call still holds its gravity).
-      const bool missedGravity = body.getTotalForce().isZero();
-      body.activate(true);
-      if (missedGravity) body.applyGravity();
-    }
+  static void wake(btRigidBody* body) {
+    // An empty accumulator means the body slept through this call's applyGravity (one that
+    // fell asleep during this call still holds its gravity).
+    const bool missedGravity = body->getTotalForce().isZero();
+    body->activate(true);
+    if (missedGravity) body->applyGravity();
   }
 
-  void applyForces() {
-    for (const AppliedForce& f : forces_) {
-      btRigidBody& body = *bodies_[f.body.index];
-      if (!body.isActive()) continue;  // asleep or DISABLE_SIMULATION: ignores forces
-      if (!f.force.allFinite() || !f.point.allFinite()) {
-        ++nonFinite_;
-        continue;
-      }
-      const Pushed p{&body, bullet_detail::toBt(f.force),
-                     bullet_detail::toBt(f.point) - body.getCenterOfMassPosition()};
-      body.applyForce(p.force, p.relative);
-      pushed_.push_back(p);
-    }
+  // Kept in pushed_, to be taken off again at the end of the substep.
+  void applyForce(btRigidBody& body, const AppliedForce& f) {
+    const Pushed p{&body, bullet_detail::toBt(f.force),
+                   bullet_detail::toBt(f.point) - body.getCenterOfMassPosition()};
+    body.applyForce(p.force, p.relative);
+    pushed_.push_back(p);
   }
 
   btDiscreteDynamicsWorld& world_;
   btInternalTickCallback gamePre_ = nullptr;
   btInternalTickCallback gamePost_ = nullptr;
-  AeroWorld aero_;
-  std::vector<btRigidBody*> bodies_;  ///< By handle slot; null where nothing is attached.
-  std::vector<BodyState> states_;     ///< By handle slot (holes are never read).
-  std::vector<AppliedForce> forces_;
-  std::vector<AeroSample> samples_;
   std::vector<Pushed> pushed_;
-  double time_ = 0.0;
-  double wakeSpeed_ = 0.1;
   std::uint64_t substeps_ = 0;
-  std::uint64_t nonFinite_ = 0;
 };
 
 }  // namespace gale

@@ -49,12 +49,9 @@
 #include <ode/ode.h>
 
 #include <cmath>
-#include <cstdint>
-#include <optional>
-#include <span>
 #include <stdexcept>
-#include <vector>
 
+#include "gale/core/aero_attachments.h"
 #include "gale/core/aero_world.h"
 
 namespace gale {
@@ -94,13 +91,15 @@ inline BodyState stateOf(dBodyID body) {
 
 /// Attaches gale's aerodynamics (an AeroWorld it owns) to bodies of a game's own ODE world.
 /// Movable, not copyable. Not thread-safe: one object is used from one thread at a time (the ODE
-/// world too).
-class OdeAero {
+/// world too). The members it shares with BulletAero (detach, attached, size, time, wakeSpeed,
+/// setWind, setFluid, setUp, setStabilise, aero, lastForces, nonFiniteForces) are
+/// AeroAttachments'; for OdeAero a step there is one apply(dt), and "the engine" is ODE.
+class OdeAero : public AeroAttachments<dBodyID> {
  public:
   /// Aerodynamics for the bodies of `world`. `settings`: fluid, up direction, stabilisation; its
   /// gravity is replaced by the world's (dWorldGetGravity) at every apply().
   explicit OdeAero(dWorldID world, const AeroWorldSettings& settings = {})
-      : world_(world), aero_(settings) {
+      : AeroAttachments("OdeAero", settings), world_(world) {
     if (!world) throw std::invalid_argument("OdeAero: null ODE world");
   }
   // A copy would push the same bodies a second time.
@@ -122,35 +121,12 @@ class OdeAero {
       throw std::invalid_argument("OdeAero::attach: the body belongs to another ODE world");
     dMass mass;
     dBodyGetMass(body, &mass);
-    const AeroBodyDesc desc{primitive, center, static_cast<double>(mass.mass),
-                            ode_detail::inertiaOf(mass)};
-    // The state table is indexed by the handle's slot, known once the body is added.
-    const AeroBodyId id = aero_.add(BodyId{0}, desc);
-    aero_.setBody(id, BodyId{id.index});
-    if (bodies_.size() <= id.index) {
-      bodies_.resize(id.index + 1, nullptr);
-      states_.resize(id.index + 1);
-    }
-    bodies_[id.index] = body;
-    return id;
+    return attachBody(body, AeroBodyDesc{primitive, center, static_cast<double>(mass.mass),
+                                         ode_detail::inertiaOf(mass)});
   }
 
-  /// Detaches a primitive; its handle never becomes valid again. Does not touch ODE. Throws
-  /// std::invalid_argument for a null, detached or foreign handle.
-  void detach(AeroBodyId id) {
-    aero_.remove(id);
-    bodies_[id.index] = nullptr;
-  }
-
-  /// True while `id` is attached.
-  bool attached(AeroBodyId id) const { return aero_.contains(id); }
   /// The ODE body of an attached primitive. Throws like detach().
-  dBodyID body(AeroBodyId id) const {
-    aero_.body(id);  // validates the handle
-    return bodies_[id.index];
-  }
-  /// Number of attached primitives.
-  std::size_t size() const { return aero_.size(); }
+  dBodyID body(AeroBodyId id) const { return engineBody(id); }
 
   /// Computes the aerodynamic forces for the next ODE step of `dt` seconds (finite, > 0) from the
   /// bodies' current states and adds them with dBodyAddForceAtPos (world force at a world point);
@@ -160,87 +136,24 @@ class OdeAero {
   void apply(double dt) {
     if (!(dt > 0.0) || !std::isfinite(dt))
       throw std::invalid_argument("OdeAero::apply: dt must be finite and > 0 (s)");
-    refreshGravity();
-    for (std::size_t i = 0; i < bodies_.size(); ++i)
-      if (bodies_[i]) states_[i] = ode_detail::stateOf(bodies_[i]);
-    aero_.computeForces(states_, time_, dt, forces_, &samples_);
-    wakeWindyBodies();
-    addForces();
-    time_ += dt;
-  }
-
-  /// Simulated time (s) the next apply() evaluates the wind at: the sum of the dt of every
-  /// apply() since construction or the last setTime().
-  double time() const { return time_; }
-  void setTime(double t) { time_ = t; }
-
-  /// Relative wind speed (m/s, >= 0) above which apply() enables a disabled body.
-  double wakeSpeed() const { return wakeSpeed_; }
-  void setWakeSpeed(double speed) {
-    if (!(speed >= 0.0) || !std::isfinite(speed))
-      throw std::invalid_argument("OdeAero::setWakeSpeed: speed must be finite and >= 0 (m/s)");
-    wakeSpeed_ = speed;
-  }
-
-  /// The wind (m/s, world), from the next apply() on.
-  void setWind(const Wind& wind) { aero_.setWind(wind); }
-  /// The fluid (density kg/m^3, viscosity Pa s), from the next apply() on.
-  void setFluid(const Fluid& fluid) { aero_.setFluid(fluid); }
-  /// The up direction for wind shear and turbulence; empty: against the world's gravity.
-  void setUp(std::optional<Vec3> up) { aero_.setUp(up); }
-  /// Linearly implicit forces (on by default; docs/aerodynamics.md, "Stability").
-  void setStabilise(bool stabilise) { aero_.setStabilise(stabilise); }
-  /// The aerodynamic world, for reading (wind, fluid, settings, descriptions).
-  const AeroWorld& aero() const { return aero_; }
-
-  /// The forces (N at world points, m) computed by the last apply(), one per primitive, including
-  /// those not handed over (disabled body, non-finite). AppliedForce::body.index is the
-  /// primitive's AeroBodyId::index.
-  std::span<const AppliedForce> lastForces() const { return forces_; }
-  /// Forces not handed to ODE because they were not finite, since construction.
-  std::uint64_t nonFiniteForces() const { return nonFinite_; }
-
- private:
-  void refreshGravity() {
     dVector3 g;
     dWorldGetGravity(world_, g);
-    const Vec3 gravity = ode_detail::toVec3(g);
-    if (gravity != aero_.settings().gravity) aero_.setGravity(gravity);
+    computeStepForces(ode_detail::toVec3(g), dt, ode_detail::stateOf);
+    wakeWindyBodies([](dBodyID body) { return !dBodyIsEnabled(body); },
+                    [](dBodyID body) { dBodyEnable(body); });
+    // A disabled body would keep the force until enabled.
+    handOverForces([](dBodyID body) { return dBodyIsEnabled(body) != 0; }, addForce);
+    advanceTime(dt);
   }
 
-  // Before any force is added, so that every primitive of a body woken here pushes it.
-  void wakeWindyBodies() {
-    const double wake2 = wakeSpeed_ * wakeSpeed_;
-    for (std::size_t k = 0; k < forces_.size(); ++k) {
-      dBodyID body = bodies_[forces_[k].body.index];
-      if (!dBodyIsEnabled(body) && samples_[k].relativeWind.squaredNorm() > wake2)
-        dBodyEnable(body);
-    }
-  }
-
-  void addForces() {
-    for (const AppliedForce& f : forces_) {
-      dBodyID body = bodies_[f.body.index];
-      if (!dBodyIsEnabled(body)) continue;  // it would keep the force until enabled
-      if (!f.force.allFinite() || !f.point.allFinite()) {
-        ++nonFinite_;
-        continue;
-      }
-      dBodyAddForceAtPos(body, static_cast<dReal>(f.force.x()), static_cast<dReal>(f.force.y()),
-                         static_cast<dReal>(f.force.z()), static_cast<dReal>(f.point.x()),
-                         static_cast<dReal>(f.point.y()), static_cast<dReal>(f.point.z()));
-    }
+ private:
+  static void addForce(dBodyID body, const AppliedForce& f) {
+    dBodyAddForceAtPos(body, static_cast<dReal>(f.force.x()), static_cast<dReal>(f.force.y()),
+                       static_cast<dReal>(f.force.z()), static_cast<dReal>(f.point.x()),
+                       static_cast<dReal>(f.point.y()), static_cast<dReal>(f.point.z()));
   }
 
   dWorldID world_;
-  AeroWorld aero_;
-  std::vector<dBodyID> bodies_;     ///< By handle slot; null where nothing is attached.
-  std::vector<BodyState> states_;   ///< By handle slot (holes are never read).
-  std::vector<AppliedForce> forces_;
-  std::vector<AeroSample> samples_;
-  double time_ = 0.0;
-  double wakeSpeed_ = 0.1;
-  std::uint64_t nonFinite_ = 0;
 };
 
 }  // namespace gale
