@@ -27,6 +27,7 @@ add_executable(bullet_world bullet_world.cpp)
 target_link_libraries(bullet_world PRIVATE gale::bullet_glue PkgConfig::BULLET)
 
 # gale as the framework: a scene file, a backend by name, gale::Simulation in a game loop that
-# adds and removes a body and changes the wind.
+# adds and removes a body and changes the wind, and one frame rendered off-screen.
+find_package(gale REQUIRED COMPONENTS render)
 add_executable(framework framework.cpp)
-target_link_libraries(framework PRIVATE gale::backends gale::loaders gale::core)
+target_link_libraries(framework PRIVATE gale::backends gale::loaders gale::render gale::core)
