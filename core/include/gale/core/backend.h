@@ -22,7 +22,8 @@
 
 namespace gale {
 
-/// Everything a backend needs to create one rigid body.
+/// Everything a backend needs to create one rigid body: the mechanical part of a scene's
+/// BodySpec (no name, aerodynamics or colour; see toBodyDesc in scene.h).
 ///
 /// The body has a *reference frame* (the pivot that a scene file's Position and Rotation place).
 /// The shape, the centre of mass and the inertia axes are given in that frame. Neither engine

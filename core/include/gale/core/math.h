@@ -18,7 +18,4 @@ inline Mat3 skew(const Vec3& a) {
   return m;
 }
 
-/// True when every component is finite (no NaN, no infinity).
-inline bool isFinite(const Vec3& v) { return v.allFinite(); }
-
 }  // namespace gale

@@ -42,7 +42,9 @@ struct AeroSpec {
   std::optional<Vec3> center;             ///< Primitive centre, body reference frame (m).
 };
 
-/// One rigid body of a scene.
+/// One rigid body of a scene: what a scene file says of it (name, colour, aerodynamics, source
+/// line) besides its mechanics. BodyDesc (backend.h) is the mechanical part alone, what an engine
+/// adapter needs; toBodyDesc() takes it out.
 struct BodySpec {
   std::string name;
   Shape shape;                           ///< Geometry in the body reference frame.
