@@ -1,0 +1,25 @@
+#pragma once
+/// \file
+/// Private to the scene loader: the World, Gust and Camera blocks, their keys and their readers.
+
+#include <string_view>
+#include <vector>
+
+#include "lexer.h"
+#include "scene_build.h"
+
+namespace gale::loaders::detail {
+
+/// The keys of each block (static storage).
+const std::vector<std::string_view>& worldKeys();
+const std::vector<std::string_view>& gustKeys();
+const std::vector<std::string_view>& cameraKeys();
+
+/// Sets build.scene.world from the World block `b`.
+void buildWorld(SceneBuild& build, const Block& b);
+/// Appends the gust of block `b` to the world's wind (after buildWorld).
+void buildGust(SceneBuild& build, const Block& b);
+/// Sets build.scene.camera from block `b`, if it is valid.
+void buildCamera(SceneBuild& build, const Block& b);
+
+}  // namespace gale::loaders::detail
