@@ -332,11 +332,8 @@ void RunPictures::start(const Simulation& sim, double duration, double dt) {
   steps_ = static_cast<std::uint64_t>(std::max(0L, std::lround(duration / dt)));
   const double end = static_cast<double>(steps_) * dt;
   history_.start(sim);
-  wind_ = sim.scene().world.wind;
   previous_.assign(sim.states().begin(), sim.states().end());
-  previousTime_ = sim.time();
   beforeLast_ = previous_;
-  beforeLastTime_ = previousTime_;
   initial_ = previous_;
   frameSteps_.clear();
   strobeSteps_.clear();
@@ -359,23 +356,22 @@ void RunPictures::start(const Simulation& sim, double duration, double dt) {
   }
   // Step 0 is the initial state.
   while (frames_.size() < frameSteps_.size() && frameSteps_[frames_.size()] == 0) {
-    frames_.push_back(capture(sim, previous_, previousTime_));
+    frames_.push_back(capture(sim, previous_));
   }
   while (strobe_.size() < strobeSteps_.size() && strobeSteps_[strobe_.size()] == 0) {
-    strobe_.push_back(capture(sim, previous_, previousTime_));
+    strobe_.push_back(capture(sim, previous_));
   }
 }
 
 RunPictures::Sample RunPictures::capture(const Simulation& sim,
-                                         std::span<const BodyState> before,
-                                         double beforeTime) const {
+                                         std::span<const BodyState> before) const {
   Sample s;
   s.step = sim.stepCount();
   s.time = sim.time();
   s.states.assign(sim.states().begin(), sim.states().end());
   if (s.step > 0) {
-    s.forces = render::aeroForceSamples(sim.lastAeroForces(), before, s.states, wind_,
-                                        beforeTime);
+    s.forces = render::aeroForceSamples(sim.lastAeroForces(), sim.lastAeroSamples());
+    render::carryWithBodies(s.forces, sim.lastAeroForces(), before, s.states);
   }
   return s;
 }
@@ -388,15 +384,13 @@ void RunPictures::observe(const Simulation& sim) {
   }
   const std::uint64_t step = sim.stepCount();
   while (frames_.size() < frameSteps_.size() && frameSteps_[frames_.size()] <= step) {
-    frames_.push_back(capture(sim, previous_, previousTime_));
+    frames_.push_back(capture(sim, previous_));
   }
   while (strobe_.size() < strobeSteps_.size() && strobeSteps_[strobe_.size()] <= step) {
-    strobe_.push_back(capture(sim, previous_, previousTime_));
+    strobe_.push_back(capture(sim, previous_));
   }
   beforeLast_ = std::move(previous_);
-  beforeLastTime_ = previousTime_;
   previous_.assign(sim.states().begin(), sim.states().end());
-  previousTime_ = sim.time();
 }
 
 render::Camera RunPictures::cameraFor(const Scene& scene, const Sample& sample,
@@ -469,7 +463,7 @@ int RunPictures::finish(const Simulation& sim) {
   if (!wanted()) return 0;
   const Scene& scene = sim.scene();
   const double aspect = static_cast<double>(width_) / height_;
-  const Sample last = capture(sim, beforeLast_, beforeLastTime_);
+  const Sample last = capture(sim, beforeLast_);
   try {
     const std::vector<std::vector<BodyState>> run = history_.keyStates();
     if (!png_.empty()) {

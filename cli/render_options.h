@@ -126,9 +126,9 @@ class RunPictures {
     std::vector<BodyState> states;
     std::vector<render::ForceSample> forces;
   };
-  // The current state of `sim`, with the forces of its last step computed from `before`.
-  Sample capture(const Simulation& sim, std::span<const BodyState> before,
-                 double beforeTime) const;
+  // The current state of `sim`, with the forces of its last step (computed by `sim` from
+  // `before`, the states the step started from) drawn where they now are on their bodies.
+  Sample capture(const Simulation& sim, std::span<const BodyState> before) const;
   // The explicit camera, the follow camera at `sample`, or `automatic`.
   render::Camera cameraFor(const Scene& scene, const Sample& sample,
                            const render::Camera& automatic) const;
@@ -152,11 +152,8 @@ class RunPictures {
   double dt_ = 0.0;
   std::uint64_t steps_ = 0;
   RunHistory history_;
-  Wind wind_;  ///< A copy of the scene's wind, to sample relative winds without touching the run's.
   std::vector<BodyState> previous_;    ///< States after the latest step.
-  double previousTime_ = 0.0;          ///< s.
   std::vector<BodyState> beforeLast_;  ///< States before the latest step.
-  double beforeLastTime_ = 0.0;        ///< s.
   std::vector<std::uint64_t> frameSteps_;
   std::vector<std::uint64_t> strobeSteps_;
   std::vector<Sample> frames_;

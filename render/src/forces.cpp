@@ -39,26 +39,45 @@ std::vector<Arrow> forceArrows(std::span<const ForceSample> samples, const Force
   return arrows;
 }
 
+namespace {
+
+void requireSameLength(std::size_t a, std::size_t b, const char* what) {
+  if (a != b) {
+    throw std::invalid_argument(std::string("gale::render::") + what + ": " + std::to_string(a) +
+                                " samples for " + std::to_string(b) + " forces");
+  }
+}
+
+}  // namespace
+
 std::vector<ForceSample> aeroForceSamples(std::span<const AppliedForce> forces,
-                                          std::span<const BodyState> before,
-                                          std::span<const BodyState> after, const Wind& wind,
-                                          double timeBefore) {
-  std::vector<ForceSample> out;
-  out.reserve(forces.size());
-  for (const AppliedForce& f : forces) {
-    const std::size_t b = f.body.index;
+                                          std::span<const AeroSample> samples) {
+  requireSameLength(samples.size(), forces.size(), "aeroForceSamples");
+  std::vector<ForceSample> out(forces.size());
+  for (std::size_t i = 0; i < forces.size(); ++i) {
+    if (samples[i].body != forces[i].body.index) {
+      throw std::invalid_argument("gale::render::aeroForceSamples: sample " + std::to_string(i) +
+                                  " is of body " + std::to_string(samples[i].body) +
+                                  ", its force of body " + std::to_string(forces[i].body.index));
+    }
+    out[i].point = forces[i].point;
+    out[i].force = forces[i].force;
+    out[i].relativeWind = samples[i].relativeWind;
+  }
+  return out;
+}
+
+void carryWithBodies(std::span<ForceSample> samples, std::span<const AppliedForce> forces,
+                     std::span<const BodyState> before, std::span<const BodyState> after) {
+  requireSameLength(samples.size(), forces.size(), "carryWithBodies");
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const std::size_t b = forces[i].body.index;
     if (b >= before.size() || b >= after.size()) continue;
     const BodyState& s0 = before[b];
     const BodyState& s1 = after[b];
-    ForceSample sample;
-    const Vec3 local = s0.orientation.normalized().conjugate() * (f.point - s0.position);
-    sample.point = s1.orientation.normalized() * local + s1.position;
-    sample.force = f.force;
-    const Vec3 pointVelocity = s0.linearVelocity + s0.angularVelocity.cross(f.point - s0.com);
-    sample.relativeWind = wind.at(f.point, timeBefore) - pointVelocity;
-    out.push_back(sample);
+    const Vec3 local = s0.orientation.normalized().conjugate() * (samples[i].point - s0.position);
+    samples[i].point = s1.orientation.normalized() * local + s1.position;
   }
-  return out;
 }
 
 }  // namespace gale::render

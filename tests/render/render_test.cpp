@@ -790,37 +790,6 @@ TEST(Forces, ArrowsSplitIntoDragAlongTheRelativeWindAndLift) {
   EXPECT_THROW(forceArrows(std::span(&s, 1), style), std::invalid_argument);
 }
 
-TEST(Forces, SamplesMoveWithTheirBodyAndCarryTheRelativeWind) {
-  BodyState before;
-  before.position = Vec3(1.0, 0.0, 0.0);
-  before.com = Vec3(1.0, 0.0, 0.0);
-  before.linearVelocity = Vec3(2.0, 0.0, 0.0);
-  before.angularVelocity = Vec3(0.0, 0.0, 3.0);
-  BodyState after = before;
-  after.position = Vec3(1.0, 5.0, 0.0);
-  after.orientation = Quat(Eigen::AngleAxisd(std::numbers::pi / 2.0, Vec3::UnitZ()));
-  AppliedForce f;
-  f.body = BodyId{0};
-  f.force = Vec3(0.0, 0.0, 9.0);
-  f.point = Vec3(2.0, 0.0, 0.0);  // 1 m along the body's x axis
-  Wind wind;
-  wind.velocity = Vec3(0.0, 4.0, 0.0);
-  const std::vector<ForceSample> s =
-      aeroForceSamples(std::span(&f, 1), std::span(&before, 1), std::span(&after, 1), wind, 0.0);
-  ASSERT_EQ(s.size(), 1u);
-  // The point turns with the body: body x is world y after the quarter turn.
-  EXPECT_TRUE(s[0].point.isApprox(Vec3(1.0, 6.0, 0.0))) << s[0].point.transpose();
-  EXPECT_EQ(s[0].force, f.force);
-  // v_point = (2, 0, 0) + (0, 0, 3) x (1, 0, 0) = (2, 3, 0); relative wind (0, 4, 0) - v.
-  ASSERT_TRUE(s[0].relativeWind);
-  EXPECT_TRUE(s[0].relativeWind->isApprox(Vec3(-2.0, 1.0, 0.0)));
-  // A force on a body outside the spans is skipped.
-  f.body = BodyId{3};
-  EXPECT_TRUE(aeroForceSamples(std::span(&f, 1), std::span(&before, 1), std::span(&after, 1),
-                               wind, 0.0)
-                  .empty());
-}
-
 TEST(Canvas, SideBySidePlacesEachImageUnderItsLabel) {
   Image a;
   a.width = 40;

@@ -1,16 +1,16 @@
 #pragma once
 /// \file
 /// Aerodynamic forces made visible: from the forces a Simulation handed to its engine to arrows
-/// the renderer draws (gale::render::Arrow), split into drag and lift when the relative wind is
-/// known.
+/// the renderer draws (gale::render::Arrow), split into drag and lift along the relative wind the
+/// simulation evaluated them with.
 
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "gale/core/aero_world.h"
 #include "gale/core/backend.h"
 #include "gale/core/math.h"
-#include "gale/core/wind.h"
 #include "gale/render/renderer.h"
 
 namespace gale::render {
@@ -41,16 +41,25 @@ struct ForceArrowStyle {
 /// samples are skipped. Throws std::invalid_argument when metresPerNewton is not > 0.
 std::vector<Arrow> forceArrows(std::span<const ForceSample> samples, const ForceArrowStyle& style);
 
-/// The forces of one simulation step as samples: `forces` (Simulation::lastAeroForces) were
-/// computed from the bodies at `before` (states at the start of the step, time `timeBefore` s)
-/// and are shown on the bodies at `after`: each point moves rigidly with its body from the
-/// `before` pose to the `after` pose (so the arrow stays on the body in the picture), the force
-/// vector is unchanged, and the relative wind is wind(p, timeBefore) - (v + omega x (p - com))
-/// at the `before` state, as Simulation computes it. Forces on bodies outside the spans are
-/// skipped.
+/// The arrows of one simulation step, from what the simulation computed: `forces` is
+/// Simulation::lastAeroForces() and `samples` Simulation::lastAeroSamples() of the same step
+/// (same length and order, samples[i].body == forces[i].body.index). Sample i acts at
+/// forces[i].point (world m, the centre of force at the start of the step), its force is
+/// forces[i].force (world N), the stabilised force handed to the engine, i.e. what moved the
+/// bodies, not the unstabilised load samples[i].load.force; its relative wind is
+/// samples[i].relativeWind (world m/s), the one the primitive was evaluated with, along which
+/// forceArrows splits the force into drag and lift. The result does not refer to the inputs.
+/// Throws std::invalid_argument when the spans differ in length or in body order.
 std::vector<ForceSample> aeroForceSamples(std::span<const AppliedForce> forces,
-                                          std::span<const BodyState> before,
-                                          std::span<const BodyState> after, const Wind& wind,
-                                          double timeBefore);
+                                          std::span<const AeroSample> samples);
+
+/// Keeps arrows on their bodies in a picture of the end of the step: samples[i].point, a point
+/// of body forces[i].body at its pose in `before` (world m), is moved rigidly with that body to
+/// its pose in `after` (reference position m and orientation, world frame); force and relative
+/// wind vectors are unchanged. Points of bodies outside either span are left where they are.
+/// `samples` and `forces` are aeroForceSamples' output and input (same length, else
+/// std::invalid_argument).
+void carryWithBodies(std::span<ForceSample> samples, std::span<const AppliedForce> forces,
+                     std::span<const BodyState> before, std::span<const BodyState> after);
 
 }  // namespace gale::render
