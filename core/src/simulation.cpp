@@ -33,6 +33,9 @@ Simulation::Simulation(Scene scene, Backend& backend, SimulationOptions options)
       aero_(makeAeroWorld(scene_, options.stabilise, &aeroOf_)) {
   if (backend_.bodyCount() != 0) throw std::invalid_argument("Simulation needs an empty backend");
   buildScene(scene_, backend_);
+  // The scene's wind as the aerodynamic world prepared it (turbulence generator included), so a
+  // copy taken from scene() samples the same field the forces used.
+  scene_.world.wind = aero_.wind();
   resizeBuffers();
   backend_.readStates(states_);
 }

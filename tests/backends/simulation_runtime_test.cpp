@@ -129,6 +129,22 @@ TEST_P(SimulationRuntime, WindAndFluidChangesActFromTheNextStep) {
   EXPECT_LT(sim.states()[0].linearVelocity.x(), 6.0);
 }
 
+TEST_P(SimulationRuntime, TheScenesWindIsTheFieldTheForcesUse) {
+  auto engine = make();
+  Scene scene = windyScene();
+  scene.world.wind.turbulence = TurbulenceSettings{};
+  scene.world.wind.turbulence->intensity = 2.0;
+  Simulation sim(scene, *engine);
+  const Wind copy = sim.scene().world.wind;
+  double spread = 0.0;
+  for (const double t : {0.0, 0.7, 3.1}) {
+    const Vec3 p(1.0, 2.0, 3.0 + t);
+    EXPECT_EQ(copy.at(p, t), sim.aero().windAt(p, t));
+    spread = std::max(spread, (copy.at(p, t) - scene.world.wind.velocity).norm());
+  }
+  EXPECT_GT(spread, 0.1);  // turbulent, not just the mean wind
+}
+
 TEST_P(SimulationRuntime, SetBodyStateTeleports) {
   auto engine = make(), fresh = make();
   Scene scene = windyScene();

@@ -78,7 +78,10 @@ struct AeroBodyId {
 struct AeroSample {
   std::uint32_t body = 0;            ///< Index into the states span (AppliedForce::body.index).
   AeroLoad load;                     ///< Force (N), centre of force (m), dF/dV_rel (N s/m).
-  Vec3 relativeWind = Vec3::Zero();  ///< V_rel at the centre of force (m/s, world).
+  /// V_rel (m/s, world) the load was evaluated with: at the centre of force for spheres and
+  /// cylinders; for a plate, at the plate centre with the normal velocity of the centre of
+  /// pressure (docs/aerodynamics.md, "Flat plate").
+  Vec3 relativeWind = Vec3::Zero();
 };
 
 /// Settings of an AeroWorld.
