@@ -10,6 +10,7 @@ function(gale_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+add_subdirectory(support)
 add_subdirectory(core)
 add_subdirectory(loaders)
 add_subdirectory(backends)

@@ -1,5 +1,6 @@
 // Every shipped scene runs on every compiled backend (shortened to 1.5 s at the default 60 Hz
-// step) without a non-finite state and without bodies flying off.
+// step) without a numerical fault (a non-finite force or state), with unit orientations and
+// without bodies flying off.
 
 #include <algorithm>
 #include <filesystem>
@@ -32,12 +33,12 @@ TEST_P(ShippedScene, RunsBoundedOnTheBackend) {
   auto backend = createBackend(backendName);
   Simulation sim(s, *backend);
   for (int i = 0; i < 90; ++i) {
-    sim.step(1.0 / 60.0);
+    // A non-finite force or state read back makes the step throw NumericalFaultError, whose
+    // message names the body, the quantity and the step: that is the finiteness check.
+    ASSERT_NO_THROW(sim.step(1.0 / 60.0)) << "at step " << i;
     for (std::size_t b = 0; b < s.bodies.size(); ++b) {
       const BodyState& st = sim.states()[b];
-      ASSERT_TRUE(st.com.allFinite() && st.linearVelocity.allFinite() &&
-                  st.angularVelocity.allFinite())
-          << s.bodies[b].name << " at step " << i;
+      ASSERT_NEAR(st.orientation.norm(), 1.0, 1e-6) << s.bodies[b].name << " at step " << i;
       ASSERT_LT(st.linearVelocity.norm(), 200.0) << s.bodies[b].name << " at step " << i;
       ASSERT_LT(st.angularVelocity.norm(), 1000.0) << s.bodies[b].name << " at step " << i;
     }

@@ -1,6 +1,11 @@
 gale_add_test(cli_test SOURCES cli_test.cpp cli_robustness_test.cpp LIBS gale::backends gale::core)
 target_compile_definitions(cli_test PRIVATE GALE_CLI="$<TARGET_FILE:gale>")
 add_dependencies(cli_test gale)
+# The tunnel's --png chart is read back and looked at.
+if(GALE_WITH_RENDER)
+  target_link_libraries(cli_test PRIVATE gale::render)
+  target_compile_definitions(cli_test PRIVATE GALE_HAVE_RENDER=1)
+endif()
 if(GALE_WITH_RENDER)
   gale_add_test(render_cli_test SOURCES render_cli_test.cpp LIBS gale::backends gale::core)
   target_compile_definitions(render_cli_test PRIVATE GALE_CLI="$<TARGET_FILE:gale>")

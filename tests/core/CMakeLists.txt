@@ -1,10 +1,10 @@
 gale_add_test(core_test
   SOURCES aero_test.cpp atomic_file_test.cpp numerical_fault_test.cpp shape_test.cpp stabilise_test.cpp simulation_test.cpp trajectory_test.cpp wind_test.cpp
           wind_tunnel_test.cpp
-  LIBS gale::core)
+  LIBS gale_test_support gale::core)
 gale_add_test(core_fast_path_test
   SOURCES aero_fast_path_test.cpp
-  LIBS gale::core)
+  LIBS gale_test_support gale::core)
 # It checks a private kernel of gale_core too.
 target_include_directories(core_fast_path_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 gale_add_test(core_aero_world_test
@@ -13,4 +13,4 @@ gale_add_test(core_aero_world_test
 # Its own program: it replaces the global operator new to count allocations.
 gale_add_test(core_allocation_test
   SOURCES allocation_test.cpp
-  LIBS gale::core)
+  LIBS gale_test_support gale::core)

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "gale/core/simulation.h"
+#include "fake_backend.h"
 
 namespace {
 
@@ -33,33 +34,6 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace gale {
 namespace {
-
-// Holds the bodies still (their states are the descriptions) and allocates nothing per step.
-class StillBackend final : public Backend {
- public:
-  std::vector<BodyState> states;
-
- private:
-  std::string_view doName() const override { return "still"; }
-  BackendCapabilities doCapabilities() const override { return {}; }
-  void doSetGravity(const Vec3&) override {}
-  void doSetGround(const GroundDesc&) override {}
-  void doCreateBody(const BodyDesc& d, std::uint32_t slot) override {
-    storeAt(states, slot,
-            BodyState{d.position, d.orientation, d.position + d.orientation * d.comOffset,
-                      d.linearVelocity, d.angularVelocity});
-  }
-  void doRemoveBody(std::uint32_t) override {}
-  void doSetBodyState(std::uint32_t slot, const BodyState& s) override { states[slot] = s; }
-  void doCreateBallJoint(BodyId, BodyId, const Vec3&, std::uint32_t) override {}
-  void doRemoveJoint(std::uint32_t) override {}
-  void doAddForces(std::span<const AppliedForce>) override {}
-  void doStep(double) override {}
-  BodyState doState(BodyId id) const override { return states[id.index]; }
-  void doReadStates(std::span<BodyState> out) const override {
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = states[i];
-  }
-};
 
 // One body of every primitive, spheres centred and off-centre, moving and spinning.
 Scene everyPrimitive() {
@@ -93,7 +67,8 @@ Scene everyPrimitive() {
 }
 
 long allocationsOverSteps(Scene scene, SimulationOptions options) {
-  StillBackend backend;
+  // Held still: the bodies stay where the scene puts them, in its wind, for every step.
+  testing::FakeBackend backend({.moves = false});
   Simulation sim(std::move(scene), backend, options);
   sim.step(1.0 / 60.0);  // the first step may size the buffers
   gAllocations = 0;

@@ -1,87 +1,46 @@
 // Numerical faults: Simulation::step stops on a NaN or an infinity in an aerodynamic force (before
 // the engine sees it) or in a state read back, and reports body, step, time and the last finite
-// state. Provoked with a test double engine that turns a state into NaN, and with a wind so
+// state. Provoked with the fake engine turning a state into NaN, and with a wind so
 // strong that the drag overflows.
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "gale/core/numerical_fault.h"
 #include "gale/core/simulation.h"
+#include "fake_backend.h"
+#include "scene_builders.h"
 
 namespace gale {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Moves every body at its velocity (no gravity), counts steps and forces, and from step
-// `poisonStep` on reports body `poisonBody` with a NaN angular velocity.
-class PoisonBackend final : public Backend {
- public:
-  std::vector<BodyState> states;
-  int steps = 0;
-  int forceBatches = 0;
-  std::size_t forcesSeen = 0;
-  int poisonStep = 1 << 30;
-  std::size_t poisonBody = 0;
+using testing::FakeBackend;
+using testing::FakeOptions;
 
- private:
-  std::string_view doName() const override { return "poison"; }
-  BackendCapabilities doCapabilities() const override { return {}; }
-  void doSetGravity(const Vec3&) override {}
-  void doSetGround(const GroundDesc&) override {}
-  void doCreateBody(const BodyDesc& d, std::uint32_t slot) override {
-    storeAt(states, slot,
-            BodyState{d.position, d.orientation, d.position + d.orientation * d.comOffset,
-                      d.linearVelocity, d.angularVelocity});
-  }
-  void doRemoveBody(std::uint32_t) override {}
-  void doSetBodyState(std::uint32_t slot, const BodyState& s) override { states[slot] = s; }
-  void doCreateBallJoint(BodyId, BodyId, const Vec3&, std::uint32_t) override {}
-  void doRemoveJoint(std::uint32_t) override {}
-  void doAddForces(std::span<const AppliedForce> f) override {
-    ++forceBatches;
-    forcesSeen += f.size();
-  }
-  void doStep(double dt) override {
-    ++steps;
-    for (BodyState& s : states) {
-      s.position += dt * s.linearVelocity;
-      s.com += dt * s.linearVelocity;
-    }
-    if (steps >= poisonStep) states[poisonBody].angularVelocity.y() = kNaN;
-  }
-  BodyState doState(BodyId id) const override { return states[id.index]; }
-  void doReadStates(std::span<BodyState> out) const override {
-    for (std::size_t i = 0; i < out.size(); ++i) out[i] = states[i];
-  }
-};
+// The fake engine moves every body at its velocity: no gravity, and the forces it is handed are
+// counted but move nothing.
+Scene driftingScene() {
+  Scene scene;
+  scene.world.gravity = Vec3::Zero();
+  return scene;
+}
+constexpr FakeOptions kDrifting{.applyForces = false};
 
 BodySpec sphere(const std::string& name, const Vec3& position, const Vec3& velocity) {
-  BodySpec b;
-  b.name = name;
-  b.shape.type = ShapeType::Sphere;
-  b.shape.radius = 0.1;
-  b.mass = 0.5;
-  b.inertia = shapeCentroidalInertia(b.shape, b.mass);
-  b.aero.kind = AeroKind::Sphere;
-  b.position = position;
-  b.linearVelocity = velocity;
-  return b;
+  return testing::sphereBody(name, 0.1, 0.5, position, velocity);
 }
 
 TEST(NumericalFault, NonFiniteStateStopsWithTheLastFiniteState) {
-  Scene scene;
+  Scene scene = driftingScene();
   scene.bodies.push_back(sphere("A", Vec3(0, 0, 1), Vec3(1, 0, 0)));
   scene.bodies.push_back(sphere("B", Vec3(0, 2, 1), Vec3(0, 0, 2)));
-  PoisonBackend backend;
-  backend.poisonStep = 4;
-  backend.poisonBody = 1;
+  FakeBackend backend({.applyForces = false, .nonFiniteFromStep = 4, .nonFiniteBody = 1});
   Simulation sim(scene, backend);
   const double dt = 0.25;
   for (int k = 0; k < 3; ++k) sim.step(dt);
@@ -122,13 +81,13 @@ TEST(NumericalFault, NonFiniteStateStopsWithTheLastFiniteState) {
 
 TEST(NumericalFault, OverflowingDragNeverReachesTheEngine) {
   // At 1e300 m/s the dynamic pressure rho V^2 / 2 overflows to infinity.
-  Scene scene;
+  Scene scene = driftingScene();
   scene.bodies.push_back(sphere("Calm", Vec3(0, 0, 1), Vec3::Zero()));
   scene.bodies.push_back(sphere("Storm", Vec3(5, 0, 1), Vec3::Zero()));
   scene.bodies[0].aero.kind = AeroKind::None;
   scene.world.wind.velocity = Vec3(1e300, 0, 0);
   for (const bool stabilise : {true, false}) {
-    PoisonBackend backend;
+    FakeBackend backend(kDrifting);
     Simulation sim(scene, backend, {.stabilise = stabilise});
     try {
       sim.step(0.01);
@@ -157,10 +116,10 @@ TEST(NumericalFault, OverflowingDragNeverReachesTheEngine) {
 }
 
 TEST(NumericalFault, FiniteRunsAreUntouched) {
-  Scene scene;
+  Scene scene = driftingScene();
   scene.world.wind.velocity = Vec3(3, 0, 0);
   scene.bodies.push_back(sphere("A", Vec3(0, 0, 1), Vec3(1, 0, 0)));
-  PoisonBackend backend;
+  FakeBackend backend(kDrifting);
   Simulation sim(scene, backend);
   for (int k = 0; k < 100; ++k) sim.step(0.01);
   EXPECT_EQ(sim.fault(), nullptr);

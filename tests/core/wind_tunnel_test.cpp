@@ -9,6 +9,7 @@
 #include "gale/core/aero.h"
 #include "gale/core/shape.h"
 #include "gale/core/wind_tunnel.h"
+#include "scene_builders.h"
 
 namespace gale {
 namespace {
@@ -22,28 +23,17 @@ Scene oneBody(const BodySpec& body) {
 }
 
 BodySpec sphere(double radius) {
-  BodySpec b;
-  b.name = "ball";
-  b.shape.type = ShapeType::Sphere;
-  b.shape.radius = radius;
-  b.mass = 0.2;
-  b.inertia = shapeCentroidalInertia(b.shape, b.mass);
-  b.aero.kind = AeroKind::Sphere;
+  BodySpec b = testing::sphereBody("ball", radius, 0.2);
   b.aero.magnus = false;
   return b;
 }
 
 // A 0.6 (x) by 0.2 (y) m plate, 5 mm thick, its chord along body x.
 BodySpec plate() {
-  BodySpec b;
-  b.name = "plate";
-  b.shape.type = ShapeType::Box;
-  b.shape.size = Vec3(0.6, 0.2, 0.005);
+  // Its underside on the reference frame's origin (the centroidal inertia is unchanged).
+  BodySpec b = testing::plateBody("plate", Vec3(0.6, 0.2, 0.005), 0.1);
   b.shape.center = Vec3(0.0, 0.0, 0.0025);
   b.comOffset = b.shape.center;
-  b.mass = 0.1;
-  b.inertia = shapeCentroidalInertia(b.shape, b.mass);
-  b.aero.kind = AeroKind::FlatPlate;
   return b;
 }
 

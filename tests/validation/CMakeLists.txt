@@ -3,7 +3,7 @@
 add_library(gale_validation_cases STATIC cases.cpp contact_agreement.cpp)
 target_include_directories(gale_validation_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gale_validation_cases PUBLIC gale::backends gale::loaders gale::core
-                      PRIVATE gale_warnings)
+                      PRIVATE gale_test_support gale_warnings)
 target_compile_definitions(gale_validation_cases PRIVATE GALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 gale_add_test(validation_cases_test
