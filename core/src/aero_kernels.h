@@ -24,7 +24,7 @@ struct PreparedSphere {
   double reynoldsPerSpeed = 0.0;  ///< Re per m/s: rho 2 r / mu (s/m).
   double fixedCd = 0.0;           ///< The fixed C_D when hasFixedCd.
   bool hasFixedCd = false;
-  DragLaw law = DragLaw::Seed;
+  DragLaw law = DragLaw::Rhodes;
   bool magnus = true;
 };
 

@@ -38,7 +38,7 @@ PlateCoefficients plateCoefficients(double alpha, double aspectRatio, double swe
                                     double sideRatio, const FlatPlateParams& p) {
   const double absAlpha = std::abs(alpha);
   const double s = std::sin(alpha), c = std::cos(alpha);
-  // Attached flow: the seed's linear lift and induced drag.
+  // Attached flow: Rhodes' linear lift and induced drag.
   const double slope = p.liftSlope ? *p.liftSlope : plateLiftSlope(aspectRatio, sweep);
   const double clAttached = slope * alpha;
   const double cdAttached = p.zeroLiftDrag + clAttached * clAttached / (kPi * aspectRatio * p.oswald);

@@ -37,11 +37,11 @@ double standardSphereDragCoefficientSlope(double re) {
 }
 
 double dragCoefficient(DragLaw law, double re) {
-  return law == DragLaw::Seed ? sphereDragCoefficient(re) : standardSphereDragCoefficient(re);
+  return law == DragLaw::Rhodes ? sphereDragCoefficient(re) : standardSphereDragCoefficient(re);
 }
 
 double dragCoefficientSlope(DragLaw law, double re) {
-  return law == DragLaw::Seed ? sphereDragCoefficientSlope(re)
+  return law == DragLaw::Rhodes ? sphereDragCoefficientSlope(re)
                               : standardSphereDragCoefficientSlope(re);
 }
 
@@ -75,7 +75,7 @@ namespace {
     force = j.a * vRel;
     return j;
   }
-  if (law == DragLaw::Seed) {
+  if (law == DragLaw::Rhodes) {
     // sphereDragCoefficient, C_D = 24/Re + 6/(1 + sqrt(Re)) + 0.4. With V dC_D/dV = Re dC_D/dRe,
     // g' - g/V = V (C_D + Re dC_D/dRe) = V ((6 + 3 sqrt(Re)) / (1 + sqrt(Re))^2 + 0.4): the 24/Re
     // terms cancel exactly, so they are not formed. 1/Re, 1/(1 + sqrt(Re)) and 1/V come from
@@ -212,7 +212,7 @@ AeroLoad cylinderAero(const Vec3& vRel, const Vec3& center, const Vec3& axis, co
                 p.dragCoefficient.value_or(0.0), p.law, load.force);
   setJacobian(j, load.jacobian);
   if (p.magnus) {
-    // Kutta-Joukowski lift of the circulation 2 pi omega_s r^2 about the axis, with the seed's
+    // Kutta-Joukowski lift of the circulation 2 pi omega_s r^2 about the axis, with Rhodes'
     // empirical factor 0.785 for a finite, real cylinder.
     const double omegaS = spin.dot(axis);
     const Vec3 circulation = 2.0 * std::numbers::pi * omegaS * p.radius * p.radius * axis;

@@ -158,8 +158,7 @@ void readAero(Values& v, const Block& b, BodySpec& body, BlockKind shape) {
   readAeroKind(v, b, body, shape);
   AeroSpec& aero = body.aero;
   if (auto cd = v.positive(b, "DragCoefficient", false)) aero.dragCoefficient = *cd;
-  if (const auto law = v.choice(b, "DragLaw", {"Seed", "Standard"}))
-    aero.dragLaw = *law == 0 ? DragLaw::Seed : DragLaw::Standard;
+  if (const auto law = v.dragLaw(b)) aero.dragLaw = *law;
   if (auto magnus = v.getFlag(b, "Magnus")) aero.magnus = *magnus;
   if (auto cd0 = v.nonNegative(b, "ZeroLiftDrag")) aero.zeroLiftDrag = *cd0;
   if (auto e = v.positive(b, "OswaldEfficiency", false)) aero.oswald = *e;

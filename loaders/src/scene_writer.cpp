@@ -21,12 +21,15 @@ std::string quat(const Quat& q) {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
+// The scene-file spelling of a drag law.
+const char* lawName(DragLaw law) { return law == DragLaw::Rhodes ? "Rhodes" : "Standard"; }
+
 void writeWorld(const WorldSpec& w, std::ostream& out) {
   out << "World\n";
   out << "Gravity: " << vec(w.gravity) << '\n';
   out << "Fluid: Custom\nFluidDensity: " << num(w.fluid.density)
       << "\nFluidViscosity: " << num(w.fluid.viscosity) << '\n';
-  out << "DragLaw: " << (w.dragLaw == DragLaw::Seed ? "Seed" : "Standard") << '\n';
+  out << "DragLaw: " << lawName(w.dragLaw) << '\n';
   out << "Wind: " << vec(w.wind.velocity) << '\n';
   const WindShear& shear = w.wind.shear;
   switch (shear.profile) {
@@ -60,7 +63,7 @@ void writeAero(const AeroSpec& a, std::ostream& out) {
   if (a.kind == AeroKind::None) return;
   out << "AeroPrimitive: " << kinds[static_cast<int>(a.kind)] << '\n';
   if (a.dragCoefficient) out << "DragCoefficient: " << num(*a.dragCoefficient) << '\n';
-  if (a.dragLaw) out << "DragLaw: " << (*a.dragLaw == DragLaw::Seed ? "Seed" : "Standard") << '\n';
+  if (a.dragLaw) out << "DragLaw: " << lawName(*a.dragLaw) << '\n';
   if (a.kind == AeroKind::Sphere || a.kind == AeroKind::Cylinder)
     out << "Magnus: " << (a.magnus ? "true" : "false") << '\n';
   if (a.zeroLiftDrag) out << "ZeroLiftDrag: " << num(*a.zeroLiftDrag) << '\n';

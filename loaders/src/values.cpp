@@ -205,6 +205,18 @@ std::optional<std::size_t> Values::choice(const Block& b, std::string_view key,
   return std::nullopt;
 }
 
+std::optional<DragLaw> Values::dragLaw(const Block& b) {
+  const Entry* e = entry(b, "DragLaw");
+  if (e && e->value == "Seed") {
+    d_.warning(e->line,
+               where(b, "DragLaw") + ": 'Seed' is the old name of 'Rhodes'; read as Rhodes");
+    return DragLaw::Rhodes;
+  }
+  const auto law = choice(b, "DragLaw", {"Rhodes", "Standard"});
+  if (!law) return std::nullopt;
+  return *law == 0 ? DragLaw::Rhodes : DragLaw::Standard;
+}
+
 void Values::requireContext(const Block& b, std::initializer_list<std::string_view> keys, bool ok,
                             const std::string& needs) {
   for (std::string_view k : keys)

@@ -71,6 +71,9 @@ class Values {
   /// The index of one of `options` (exact spelling); reports an error with a suggestion otherwise.
   std::optional<std::size_t> choice(const Block& b, std::string_view key,
                                     const std::vector<std::string_view>& options);
+  /// The block's `DragLaw`: `Rhodes` or `Standard`; the old name `Seed` of `Rhodes` is still
+  /// read, with a warning.
+  std::optional<DragLaw> dragLaw(const Block& b);
 
   /// Keys that only make sense together with another key's value: reports each of `keys` given
   /// when not `ok`; `needs` names what they need.

@@ -100,8 +100,7 @@ void buildWorld(SceneBuild& build, const Block& b) {
   WorldSpec& w = build.scene.world;
   if (auto g = v.getVec3(b, "Gravity")) w.gravity = *g;
   buildFluid(v, b, w);
-  if (const auto law = v.choice(b, "DragLaw", {"Seed", "Standard"}))
-    w.dragLaw = *law == 0 ? DragLaw::Seed : DragLaw::Standard;
+  if (const auto law = v.dragLaw(b)) w.dragLaw = *law;
   buildGround(v, b, w);
   if (auto wind = v.getVec3(b, "Wind")) w.wind.velocity = *wind;
   buildShear(v, b, w);

@@ -1,5 +1,6 @@
-// Aerodynamics in flight on every compiled backend: curving pitches (sphere Magnus model and the
-// seed's bounding-cylinder recipe), spinning plates that stay stable, wind shear and gusts felt.
+// Aerodynamics in flight on every compiled backend: curving pitches (sphere Magnus model and
+// the bounding-cylinder recipe of Rhodes (2005)), spinning plates that stay stable, wind shear
+// and gusts felt.
 
 #include <cmath>
 #include <string>
@@ -45,7 +46,7 @@ Scene pitch(AeroKind kind, const Vec3& spin) {
 TEST_P(AeroFlight, SidespinCurvesThePitchTheRightWay) {
   // Spin about +z (counter-clockwise seen from above) with the ball moving +x: the Magnus force
   // V_rel x omega points to +y. Over the 18.4 m to home plate (about 0.47 s) the sphere fit gives
-  // a break of order 0.1 m; the seed's cylinder recipe several times more. Without spin, none.
+  // a break of order 0.1 m; Rhodes' cylinder recipe several times more. Without spin, none.
   for (AeroKind kind : {AeroKind::Sphere, AeroKind::Cylinder}) {
     const double y = run(pitch(kind, Vec3(0, 0, 200)), 0.46)[0].com.y();
     const double yNoSpin = run(pitch(kind, Vec3::Zero()), 0.46)[0].com.y();
@@ -54,7 +55,7 @@ TEST_P(AeroFlight, SidespinCurvesThePitchTheRightWay) {
   }
   const double sphere = run(pitch(AeroKind::Sphere, Vec3(0, 0, 200)), 0.46)[0].com.y();
   const double cylinder = run(pitch(AeroKind::Cylinder, Vec3(0, 0, 200)), 0.46)[0].com.y();
-  EXPECT_GT(cylinder, 3.0 * sphere);  // the seed's own caveat: the cylinder over-predicts
+  EXPECT_GT(cylinder, 3.0 * sphere);  // Rhodes' own caveat: the cylinder over-predicts
   // Sphere fit against a hand estimate: L = 0.915 N at the start, a = L/m = 6.3 m/s^2, the
   // break ~ a t^2 / 2 = 0.67 m at most; the lift shrinks as drag slows the ball.
   EXPECT_LT(sphere, 0.7);

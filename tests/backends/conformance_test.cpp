@@ -232,7 +232,7 @@ TEST_P(Conformance, SphereFallFollowsTanhProfileAndTerminalSpeed) {
   EXPECT_NEAR(-sim.states()[0].linearVelocity.z(), vt, 1e-6 * vt);
 }
 
-TEST_P(Conformance, SphereReachesSeedLawTerminalSpeed) {
+TEST_P(Conformance, SphereReachesRhodesLawTerminalSpeed) {
   // With C_D(Re) the terminal speed solves m g = rho V^2 S C_D(Re(V)) / 2; find it by bisection.
   const double r = 0.0335, m = 0.057;
   const Fluid air = Fluid::air();

@@ -188,7 +188,7 @@ TEST(GoldenTrust, DragOnlyFilesOfAllBackendsAgree) {
   }
 }
 
-// RK4 (h = 1e-4 s) of a sphere with the seed's drag law in a steady wind, no spin:
+// RK4 (h = 1e-4 s) of a sphere with Rhodes' drag law in a steady wind, no spin:
 // m dv/dt = m g + rho |w - v| (w - v) pi r^2 C_D(Re) / 2, Re = rho |w - v| 2 r / mu.
 struct PathPoint {
   Vec3 x, v;

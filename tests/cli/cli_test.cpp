@@ -3,12 +3,17 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iterator>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -16,6 +21,9 @@
 #include "cli_run.h"
 
 #include "gale/backends/registry.h"
+#if GALE_HAVE_RENDER
+#include "gale/render/renderer.h"
+#endif
 
 namespace {
 
@@ -186,7 +194,7 @@ TEST(CliTunnel, SquarePlatePolarIsContinuousWithBroadsideValues) {
       EXPECT_LT(row[3], 1.3);
     }
     if (std::abs(row[0] - 5.0) < 1e-9) {
-      // The seed at A = 1, 5 degrees: C_L = 1.48326 x 0.0872665, C_D = 0.045 + C_L^2 / (0.8 pi).
+      // Rhodes at A = 1, 5 degrees: C_L = 1.48326 x 0.0872665, C_D = 0.045 + C_L^2 / (0.8 pi).
       const double cl = 1.48325884772 * 0.0872664626;
       EXPECT_NEAR(row[2], cl, 1e-5);
       EXPECT_NEAR(row[3], 0.045 + cl * cl / (0.8 * 3.14159265358979), 1e-5);
@@ -197,17 +205,42 @@ TEST(CliTunnel, SquarePlatePolarIsContinuousWithBroadsideValues) {
   }
 }
 
+#if GALE_HAVE_RENDER
+// Leftmost and rightmost columns (pixels) holding a pixel within 8 levels of `rgb` per channel;
+// {width, -1} when there is none.
+std::pair<int, int> columnsOfColour(const gale::render::Image& image,
+                                    const std::array<int, 3>& rgb) {
+  std::pair<int, int> span{image.width, -1};
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint8_t* p = &image.rgb[3 * (std::size_t(y) * image.width + x)];
+      bool near = true;
+      for (int c = 0; c < 3; ++c) near = near && std::abs(int(p[c]) - rgb[c]) <= 8;
+      if (near) span = {std::min(span.first, x), std::max(span.second, x)};
+    }
+  }
+  return span;
+}
+
 TEST(CliTunnel, DrawsThePolarToPng) {
   const std::string png = tempPath("polar.png");
   std::remove(png.c_str());
   const Result r = run("tunnel " + std::string(GALE_SOURCE_DIR) +
                        "/tests/cli/data/square_plate.scene --body Square --speed 10 --png " + png);
   ASSERT_EQ(r.status, 0) << r.output;
-  std::ifstream in(png, std::ios::binary);
-  char magic[8] = {};
-  in.read(magic, 8);
-  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  const gale::render::Image image = gale::render::readPng(png);
+  ASSERT_EQ(image.width, 900);
+  ASSERT_EQ(image.height, 560);
+  // The C_L, C_D and C_M curves (sRGB 0.1 0.3 0.8, 0.85 0.25 0.1, 0.2 0.6 0.2) run across the
+  // whole alpha axis: their colours span more than half the picture, unlike the legend swatches.
+  for (const std::array<int, 3>& colour :
+       {std::array{26, 77, 204}, std::array{217, 64, 26}, std::array{51, 153, 51}}) {
+    const auto [left, right] = columnsOfColour(image, colour);
+    EXPECT_GT(right - left, image.width / 2)
+        << "colour " << colour[0] << " " << colour[1] << " " << colour[2];
+  }
 }
+#endif
 
 TEST(CliTunnel, BadInputs) {
   const std::string plate = std::string(GALE_SOURCE_DIR) + "/tests/cli/data/square_plate.scene";

@@ -16,6 +16,7 @@
 
 // The private kernel header (core/src): its force-only plate evaluation.
 #include "aero_kernels.h"
+#include "scene_builders.h"
 
 namespace gale {
 namespace {
@@ -90,18 +91,6 @@ TEST(FlatPlateJacobian, ForceWithoutJacobianIsTheSame) {
   EXPECT_EQ(bare.jacobian, Mat3::Zero());
 }
 
-BodySpec sphereBody(double radius, double mass, const Vec3& position) {
-  BodySpec b;
-  b.name = "s";
-  b.shape.type = ShapeType::Sphere;
-  b.shape.radius = radius;
-  b.mass = mass;
-  b.inertia = shapeCentroidalInertia(b.shape, mass);
-  b.position = position;
-  b.aero.kind = AeroKind::Sphere;
-  return b;
-}
-
 TEST(AeroWorldFastPath, SphereAtTheComStabilisesLikeTheGeneralSolve) {
   // Light and heavy spheres, fixed C_D and both C_D(Re) laws, slow (Stokes) to fast.
   Scene scene;
@@ -111,7 +100,7 @@ TEST(AeroWorldFastPath, SphereAtTheComStabilisesLikeTheGeneralSolve) {
   for (const double mass : {1e-4, 0.01, 2.0}) {
     for (int law = 0; law < 3; ++law) {
       for (const double speed : speeds) {
-        BodySpec b = sphereBody(0.05, mass, Vec3(double(states.size()), 0.0, 1.0));
+        BodySpec b = testing::sphereBody("s", 0.05, mass, Vec3(double(states.size()), 0.0, 1.0));
         if (law == 1) b.aero.dragLaw = DragLaw::Standard;
         if (law == 2) b.aero.dragCoefficient = 0.47;
         b.angularVelocity = Vec3(0.0, 30.0, 5.0);
@@ -139,7 +128,7 @@ TEST(AeroWorldFastPath, SphereAtTheComStabilisesLikeTheGeneralSolve) {
     // The sample is the primitive evaluated per call.
     SphereDragParams p;
     p.radius = 0.05;
-    p.law = scene.bodies[i].aero.dragLaw.value_or(DragLaw::Seed);
+    p.law = scene.bodies[i].aero.dragLaw.value_or(DragLaw::Rhodes);
     p.dragCoefficient = scene.bodies[i].aero.dragCoefficient;
     const AeroLoad direct =
         sphereAero(s.relativeWind, s.load.point, states[i].angularVelocity, p, Fluid::air());
@@ -151,7 +140,7 @@ TEST(AeroWorldFastPath, SphereAtTheComStabilisesLikeTheGeneralSolve) {
 TEST(AeroWorldFastPath, OffCentreSphereUsesThePointInverseMass) {
   // A sphere primitive 0.3 m from the COM: the force pushes and turns the body.
   Scene scene;
-  BodySpec b = sphereBody(0.05, 0.02, Vec3::Zero());
+  BodySpec b = testing::sphereBody("s", 0.05, 0.02, Vec3::Zero());
   b.aero.center = Vec3(0.3, 0.0, 0.0);
   scene.bodies.push_back(b);
   BodyState s;

@@ -1,4 +1,4 @@
-// Aerodynamic primitives against the seed's formulas evaluated by hand (numbers computed
+// Aerodynamic primitives against the formulas of Rhodes (2005) evaluated by hand (numbers computed
 // independently from the printed equations, docs/aerodynamics.md), limits and symmetries.
 
 #include <cmath>
@@ -15,7 +15,7 @@ constexpr double kPi = std::numbers::pi;
 
 double deg(double d) { return d * kPi / 180.0; }
 
-TEST(SphereDrag, MatchesSeedFormulaByHand) {
+TEST(SphereDrag, MatchesRhodesFormulaByHand) {
   // D = rho V^2 pi r^2 C_D / 2, C_D = 24/Re + 6/(1+sqrt(Re)) + 0.4, Re = rho V 2r / mu.
   struct Case {
     double radius, speed;
@@ -79,7 +79,7 @@ TEST(FlatPlate, LiftSlopeLimits) {
   EXPECT_NEAR(plateLiftSlope(4.0, deg(30.0)), 3.57343160922, 1e-10);     // with sweep
 }
 
-TEST(FlatPlate, AttachedCoefficientsMatchSeedByHand) {
+TEST(FlatPlate, AttachedCoefficientsMatchRhodesByHand) {
   const FlatPlateParams p;
   const PlateCoefficients k = plateCoefficients(deg(5.0), 2.0, 0.0, 2.0, p);
   EXPECT_NEAR(k.lift, 0.227117999899, 1e-10);
@@ -220,9 +220,9 @@ TEST(SphereMagnus, BackspinLiftsAndSpinAlongTheFlowDoesNothing) {
              drag.force).norm(), 1e-15);
 }
 
-TEST(Cylinder, SeedSpinLiftAndProjectedAreaDragByHand) {
-  // Seed lift L = 0.785 l rho V_rel x (2 pi omega r^2 e) for the baseball's bounding cylinder
-  // (l = 2 r): 4.73968 N, about five times the sphere fit, as the seed's own caveat expects.
+TEST(Cylinder, RhodesSpinLiftAndProjectedAreaDragByHand) {
+  // Rhodes' lift L = 0.785 l rho V_rel x (2 pi omega r^2 e) for the baseball's bounding cylinder
+  // (l = 2 r): 4.73968 N, about five times the sphere fit, as Rhodes' own caveat expects.
   CylinderParams p;
   p.radius = 0.0366;
   p.length = 0.0732;
@@ -250,7 +250,7 @@ TEST(StandardDragLaw, LimitsAndDragCrisis) {
     EXPECT_TRUE(standardSphereDragCoefficient(re) > 0.38 && standardSphereDragCoefficient(re) < 0.5)
         << re;
   EXPECT_LT(standardSphereDragCoefficient(5e5), 0.2);  // past the drag crisis
-  // The seed's law is about 30 % high near Re = 1e3 (the design notes' caveat).
+  // Rhodes' law is about 30 % high near Re = 1e3 (the design notes' caveat).
   EXPECT_GT(sphereDragCoefficient(1e3), 1.2 * standardSphereDragCoefficient(1e3));
   for (double re : {0.5, 30.0, 2e3, 2.5e5, 8e5}) {
     const double h = 1e-6 * re;

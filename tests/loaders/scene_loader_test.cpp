@@ -13,7 +13,7 @@
 namespace gale {
 namespace {
 
-constexpr const char* kSeedBox01 = R"(Box
+constexpr const char* kRhodesBox01 = R"(Box
 Length: 3.15781
 Width: 4.82672
 Height: 0.25
@@ -25,8 +25,8 @@ CGOffset: (0, 0, 0.125)
 AeroPrimitive: FlatPlate
 )";
 
-TEST(SceneLoader, SeedBox01LoadsAsWritten) {
-  const LoadedScene loaded = parseScene(kSeedBox01, "box01.scene");
+TEST(SceneLoader, RhodesBox01LoadsAsWritten) {
+  const LoadedScene loaded = parseScene(kRhodesBox01, "box01.scene");
   EXPECT_TRUE(loaded.warnings.empty());
   ASSERT_EQ(loaded.scene.bodies.size(), 1u);
   const BodySpec& b = loaded.scene.bodies[0];
@@ -41,7 +41,7 @@ TEST(SceneLoader, SeedBox01LoadsAsWritten) {
   EXPECT_DOUBLE_EQ(b.orientation.z(), -0.000872665 / n);
   EXPECT_EQ(b.comOffset, Vec3(0, 0, 0.125));
   EXPECT_EQ(b.aero.kind, AeroKind::FlatPlate);
-  // Defaults: seed gravity, air, no ground, no joints.
+  // Defaults: the gravity of Rhodes (2005), air, no ground, no joints.
   EXPECT_EQ(loaded.scene.world.gravity, Vec3(0, 0, -9.81));
   EXPECT_EQ(loaded.scene.world.fluid, Fluid::air());
   EXPECT_FALSE(loaded.scene.world.ground);
@@ -107,6 +107,32 @@ WorldLocation: (0, 0, 2)
   EXPECT_FALSE(s.joints[0].body2);  // attached to the world
   EXPECT_EQ(*s.joints[1].body2, 1u);
   EXPECT_EQ(s.joints[1].anchor, Vec3(0, 0, 2));
+}
+
+TEST(SceneLoader, OldDragLawNameSeedReadsAsRhodesWithAWarning) {
+  const LoadedScene loaded = parseScene(
+      "World\nDragLaw: Standard\n\nSphere\nName: A\nRadius: 1\nMass: 1\nAeroPrimitive: Sphere\n"
+      "DragLaw: Seed\n",
+      "law.scene");
+  ASSERT_EQ(loaded.scene.bodies.size(), 1u);
+  EXPECT_EQ(loaded.scene.bodies[0].aero.dragLaw, DragLaw::Rhodes);
+  ASSERT_EQ(loaded.warnings.size(), 1u);
+  EXPECT_EQ(loaded.warnings[0].line, 9);
+  const std::string text = loaded.warnings[0].str();
+  EXPECT_NE(text.find("law.scene:9: Sphere DragLaw"), std::string::npos) << text;
+  EXPECT_NE(text.find("old name of 'Rhodes'"), std::string::npos) << text;
+}
+
+TEST(SceneLoader, DragLawRhodesReadsWithoutAWarning) {
+  const LoadedScene loaded = parseScene("World\nDragLaw: Rhodes\n", "law.scene");
+  EXPECT_TRUE(loaded.warnings.empty());
+  EXPECT_EQ(loaded.scene.world.dragLaw, DragLaw::Rhodes);
+  // The World reads the old name too, with the same warning.
+  const LoadedScene old = parseScene("World\nGravity: (0, 0, -1)\nDragLaw: Seed\n", "old.scene");
+  EXPECT_EQ(old.scene.world.dragLaw, DragLaw::Rhodes);
+  ASSERT_EQ(old.warnings.size(), 1u);
+  EXPECT_NE(old.warnings[0].str().find("old.scene:3: World DragLaw"), std::string::npos)
+      << old.warnings[0].str();
 }
 
 TEST(SceneLoader, CustomFluid) {
@@ -238,9 +264,10 @@ Radius: 0.0366
 Mass: 0.145
 AeroPrimitive: Cylinder
 Magnus: false
-DragLaw: Seed
+DragLaw: Rhodes
 AeroLength: 0.08
 )");
+  EXPECT_TRUE(loaded.warnings.empty());
   const Scene& s = loaded.scene;
   EXPECT_NEAR(s.world.fluid.density, 0.73643, 1e-4);
   EXPECT_EQ(s.world.dragLaw, DragLaw::Standard);
@@ -265,7 +292,7 @@ AeroLength: 0.08
   const AeroSpec& ball = s.bodies[1].aero;
   EXPECT_EQ(ball.kind, AeroKind::Cylinder);
   EXPECT_FALSE(ball.magnus);
-  EXPECT_EQ(ball.dragLaw, DragLaw::Seed);
+  EXPECT_EQ(ball.dragLaw, DragLaw::Rhodes);
   EXPECT_EQ(ball.length, 0.08);
 }
 

@@ -185,6 +185,20 @@ TEST(SceneWriter, RichSceneRoundTrips) {
   EXPECT_EQ(a, b);
 }
 
+TEST(SceneWriter, WritesTheDragLawRhodesByName) {
+  const std::string text = sceneText(
+      parseScene("Sphere\nName: A\nRadius: 1\nMass: 1\nAeroPrimitive: Sphere\nDragLaw: Rhodes\n")
+          .scene);
+  // The World's default law and the body's own, both under the current name.
+  std::size_t count = 0;
+  for (std::size_t at = text.find("DragLaw: Rhodes\n"); at != std::string::npos;
+       at = text.find("DragLaw: Rhodes\n", at + 1))
+    ++count;
+  EXPECT_EQ(count, 2u) << text;
+  EXPECT_EQ(text.find("Seed"), std::string::npos) << text;
+  EXPECT_TRUE(parseScene(text, "export").warnings.empty());
+}
+
 TEST(SceneWriter, ShippedScenesRoundTrip) {
   for (const auto& e : std::filesystem::directory_iterator(std::string(GALE_SOURCE_DIR) + "/scenes")) {
     if (e.path().extension() != ".scene") continue;

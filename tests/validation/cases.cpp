@@ -20,6 +20,7 @@
 #include "gale/core/simulation.h"
 #include "gale/loaders/scene_loader.h"
 #include "gale/backends/registry.h"
+#include "scene_builders.h"
 
 namespace gale::validation {
 namespace {
@@ -27,19 +28,13 @@ namespace {
 constexpr double kG = 9.81;  // m/s^2, gale's default gravity
 constexpr double kPi = std::numbers::pi;
 
-// The seed's drag law, written out again so the references do not call gale's own.
-double seedCd(double re) { return 24.0 / re + 6.0 / (1.0 + std::sqrt(re)) + 0.4; }
+// Rhodes' (2005) drag law, written out again so the references do not call gale's own.
+double rhodesCd(double re) { return 24.0 / re + 6.0 / (1.0 + std::sqrt(re)) + 0.4; }
 
 Scene ballScene(double radius, double mass, const Fluid& fluid, std::optional<double> cd) {
   Scene scene;
   scene.world.fluid = fluid;
-  BodySpec b;
-  b.name = "ball";
-  b.shape.type = ShapeType::Sphere;
-  b.shape.radius = radius;
-  b.mass = mass;
-  b.inertia = Vec3::Constant(0.4 * mass * radius * radius).asDiagonal();
-  b.aero.kind = AeroKind::Sphere;
+  BodySpec b = testing::sphereBody("ball", radius, mass);
   b.aero.dragCoefficient = cd;
   scene.bodies.push_back(b);
   return scene;
@@ -58,13 +53,7 @@ Outcome freeFall(const std::string& backendName) {
   // A 2 kg sphere dropped from rest at z = 100 m in vacuum, 100 steps of 0.01 s.
   auto backend = createBackend(backendName);
   backend->setGravity(Vec3(0, 0, -kG));
-  BodyDesc d;
-  d.shape.type = ShapeType::Sphere;
-  d.shape.radius = 0.1;
-  d.mass = 2.0;
-  d.inertia = Vec3::Constant(0.4 * 2.0 * 0.01).asDiagonal();
-  d.position = Vec3(0, 0, 100);
-  const BodyId id = backend->createBody(d);
+  const BodyId id = backend->createBody(testing::sphereDesc(0.1, 2.0, Vec3(0, 0, 100)));
   const double dt = 0.01;
   const int n = 100;
   Outcome o;
@@ -120,14 +109,14 @@ Outcome tanhProfile(const std::string& backendName) {
   return o;
 }
 
-// ---- seed-law terminal speed ----------------------------------------------------------------
+// ---- Rhodes-law terminal speed --------------------------------------------------------------
 
-Outcome seedTerminal(const std::string& backendName) {
-  // A tennis-ball-like sphere (r = 33.5 mm, m = 57 g) with the seed's C_D(Re), 30 s at 60 Hz.
+Outcome rhodesTerminal(const std::string& backendName) {
+  // A tennis-ball-like sphere (r = 33.5 mm, m = 57 g) with Rhodes' C_D(Re), 30 s at 60 Hz.
   const double r = 0.0335, m = 0.057;
   const auto residual = [&](double v) {
     const double re = 1.225 * v * 2.0 * r / 1.789e-5;
-    return 0.5 * 1.225 * v * v * kPi * r * r * seedCd(re) - m * kG;
+    return 0.5 * 1.225 * v * v * kPi * r * r * rhodesCd(re) - m * kG;
   };
   double lo = 1e-3, hi = 200.0;
   for (int i = 0; i < 200; ++i) (residual(0.5 * (lo + hi)) > 0 ? hi : lo) = 0.5 * (lo + hi);
@@ -292,12 +281,8 @@ Outcome pendulum(const std::string& backendName) {
   // A point-like bob: a 1 kg sphere of radius 2 cm whose centre hangs L = 1 m below the pivot.
   {
     const double m = 1.0, rb = 0.02, length = 1.0;
-    BodyDesc d;
-    d.shape.type = ShapeType::Sphere;
-    d.shape.radius = rb;
-    d.mass = m;
-    d.inertia = Vec3::Constant(0.4 * m * rb * rb).asDiagonal();
-    d.position = pivot + length * Vec3(std::sin(theta0), 0, -std::cos(theta0));
+    const BodyDesc d =
+        testing::sphereDesc(rb, m, pivot + length * Vec3(std::sin(theta0), 0, -std::cos(theta0)));
     const double iPivot = 0.4 * m * rb * rb + m * length * length;
     const double period = 2 * kPi * std::sqrt(iPivot / (m * kG * length)) * amplitudeFactor(theta0);
     Curve trace = curve(backendName + ", bob on 1 m");
@@ -649,7 +634,7 @@ double sphereDropContactTime(double radius, double mass, double z0, bool drag) {
   const auto accel = [&](double w) {
     if (!drag || w <= 0.0) return kG;
     const double re = rho * w * 2.0 * radius / mu;
-    return kG - 0.5 * rho * w * w * area * seedCd(re) / mass;
+    return kG - 0.5 * rho * w * w * area * rhodesCd(re) / mass;
   };
   const double h = 1e-5;
   double z = z0, w = 0.0, t = 0.0;
@@ -679,13 +664,13 @@ const std::vector<Case>& allCases() {
        "first-order stepping: 2e-3 v_t over 0-10 s; at 20 s only round-off and the converged "
        "implicit drag remain (1e-6 v_t)",
        false, "time t (s)", "fall speed (m/s)", tanhProfile},
-      {"seed_terminal", "terminal speed with the seed's C_D(Re), 60 Hz",
+      {"rhodes_terminal", "terminal speed with Rhodes' C_D(Re), 60 Hz",
        "root of m g = rho V^2 S C_D(Re(V)) / 2 by bisection (law written out in the case)",
        "1e-6 relative: after 30 s only the converged fixed point remains", false, "time t (s)",
-       "fall speed (m/s)", seedTerminal},
+       "fall speed (m/s)", rhodesTerminal},
       {"stokes_fall", "Stokes fall in a viscous fluid at dt = 1/60 s (14 drag time constants)",
-       "v_s = m g / (6 pi mu r) (Stokes; Re = 0.02, where the seed's law is within 0.5 % of 24/Re)",
-       "1 %: the seed law's 6/(1 + sqrt Re) + 0.4 terms add 0.5 % at Re = 0.02", false,
+       "v_s = m g / (6 pi mu r) (Stokes; Re = 0.02, where Rhodes' law is within 0.5 % of 24/Re)",
+       "1 %: the Rhodes law's 6/(1 + sqrt Re) + 0.4 terms add 0.5 % at Re = 0.02", false,
        "time t (s)", "fall speed (mm/s)", stokesFall},
       {"projectile", "quadratic-drag projectile, 30 m/s at 40 degrees, 3 s",
        "RK4 integration (h = 1e-4 s) of m dv/dt = m g - k |v| v written in the case",
@@ -724,7 +709,7 @@ const std::vector<Case>& allCases() {
        "1e-4 kg/m^3: the tables' last digit", true, "geometric altitude (km)",
        "density (kg/m^3)", isaDensity},
       {"contact_sphere_drop", "scenes/sphere_drop.scene, dt = 1/60 s, 6 s",
-       "first contact: free fall (Plain) or an RK4 integration of the seed-law drag fall (Ball) "
+       "first contact: free fall (Plain) or an RK4 integration of the Rhodes-law drag fall (Ball) "
        "to z = r; landing point: the release point; rest: centre at z = r",
        "contact time 2 dt (the discrete path leads by up to half a step; crossing and answer "
        "take up to two steps); landing "

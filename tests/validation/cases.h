@@ -86,7 +86,7 @@ std::vector<ContactAggregate> measureContacts(const std::string& scenePath,
 
 /// Time (s) at which a sphere of radius r (m) and mass m (kg) dropped from rest with its centre
 /// at z0 (m) in still sea-level air first touches z = 0, from a fourth-order Runge-Kutta
-/// integration (h = 1e-5 s) of m dz''/dt'' = -m g + rho z'^2 pi r^2 C_D(Re) / 2 with the seed's
+/// integration (h = 1e-5 s) of m dz''/dt'' = -m g + rho z'^2 pi r^2 C_D(Re) / 2 with Rhodes'
 /// C_D(Re); `drag` false: no drag (then it equals sqrt(2 (z0 - r) / g)).
 double sphereDropContactTime(double radius, double mass, double z0, bool drag);
 

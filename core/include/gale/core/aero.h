@@ -19,7 +19,7 @@ struct AeroLoad {
   Mat3 jacobian = Mat3::Zero();      ///< dForce / dV_rel (N per m/s), world frame.
 };
 
-/// The seed's sphere drag law C_D(Re) = 24/Re + 6/(1 + sqrt(Re)) + 0.4, Re on the diameter.
+/// Rhodes' (2005) sphere drag law C_D(Re) = 24/Re + 6/(1 + sqrt(Re)) + 0.4, Re on the diameter.
 /// Re must be > 0.
 double sphereDragCoefficient(double reynolds);
 
@@ -35,7 +35,7 @@ double standardSphereDragCoefficientSlope(double reynolds);
 
 /// Which C_D(Re) law a bluff body uses.
 enum class DragLaw {
-  Seed,      ///< 24/Re + 6/(1 + sqrt(Re)) + 0.4 (the seed's, F. M. White's fit).
+  Rhodes,    ///< 24/Re + 6/(1 + sqrt(Re)) + 0.4 (Rhodes (2005), F. M. White's fit).
   Standard,  ///< Morrison's standard-curve fit, with the drag crisis.
 };
 
@@ -51,7 +51,7 @@ double sphereMagnusLiftCoefficient(double spinFactor);
 struct SphereDragParams {
   double radius = 0.1;                    ///< m, > 0.
   std::optional<double> dragCoefficient;  ///< Fixed C_D instead of the C_D(Re) law.
-  DragLaw law = DragLaw::Seed;            ///< C_D(Re) law when no fixed C_D is given.
+  DragLaw law = DragLaw::Rhodes;          ///< C_D(Re) law when no fixed C_D is given.
   bool magnus = true;                     ///< Add Magnus lift when the sphere spins.
 };
 
@@ -68,16 +68,16 @@ AeroLoad sphereDrag(const Vec3& relativeWind, const Vec3& center, const SphereDr
 AeroLoad sphereAero(const Vec3& relativeWind, const Vec3& center, const Vec3& spin,
                     const SphereDragParams& params, const Fluid& fluid);
 
-/// Parameters of the seed's cylinder primitive.
+/// Parameters of Rhodes' (2005) cylinder primitive.
 struct CylinderParams {
   double radius = 0.1;                    ///< m, > 0.
   double length = 1.0;                    ///< m, > 0, along the axis.
   std::optional<double> dragCoefficient;  ///< Fixed C_D instead of the C_D(Re) law.
-  DragLaw law = DragLaw::Seed;            ///< C_D(Re) law (Re on the diameter).
-  bool magnus = true;                     ///< Add the seed's spinning-cylinder lift.
+  DragLaw law = DragLaw::Rhodes;          ///< C_D(Re) law (Re on the diameter).
+  bool magnus = true;                     ///< Add Rhodes' spinning-cylinder lift.
 };
 
-/// The seed's cylinder: bluff drag D = q A_p C_D(Re) v on the projected area
+/// Rhodes' (2005) cylinder: bluff drag D = q A_p C_D(Re) v on the projected area
 /// A_p = 2 r l |sin theta| + pi r^2 |cos theta| (theta between axis and flow), plus the lift of
 /// a cylinder spinning about its axis, L = 0.785 l rho V_rel x (2 pi omega_s r^2 e), with
 /// omega_s = spin . e (rad/s). `axis` is the world unit axis e; `center` the cylinder centre (m).

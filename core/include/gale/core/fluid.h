@@ -11,9 +11,9 @@ struct Fluid {
   double density = 1.225;      ///< rho, kg/m^3.
   double viscosity = 1.789e-5; ///< Dynamic viscosity mu, N s/m^2 (Pa s).
 
-  /// Sea-level air as in the seed: 1.225 kg/m^3, 1.789e-5 N s/m^2.
+  /// Sea-level air as in Rhodes (2005): 1.225 kg/m^3, 1.789e-5 N s/m^2.
   static constexpr Fluid air() { return {1.225, 1.789e-5}; }
-  /// Fresh water as in the seed: 1000 kg/m^3, 1.0e-3 N s/m^2.
+  /// Fresh water as in Rhodes (2005): 1000 kg/m^3, 1.0e-3 N s/m^2.
   static constexpr Fluid water() { return {1000.0, 1.0e-3}; }
 
   /// Air of the ICAO/ISO International Standard Atmosphere at geometric altitude `altitude`

@@ -22,7 +22,7 @@ enum class AeroKind {
   None,       ///< No aerodynamic force.
   Sphere,     ///< Bluff-body sphere drag (see docs/aerodynamics.md).
   FlatPlate,  ///< Thin rectangular plate: lift, induced drag, post-stall normal force.
-  Cylinder,   ///< The seed's cylinder: bluff drag on the projected area, spinning-cylinder lift.
+  Cylinder,   ///< Rhodes' (2005) cylinder: bluff drag on the projected area, spin lift.
 };
 
 /// Per-body aerodynamic settings. Unset optionals take the primitive's or the world's defaults
@@ -87,7 +87,7 @@ struct WorldSpec {
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  ///< m/s^2.
   Fluid fluid = Fluid::air();
   Wind wind;
-  DragLaw dragLaw = DragLaw::Seed;       ///< Default C_D(Re) law of bluff bodies.
+  DragLaw dragLaw = DragLaw::Rhodes;     ///< Default C_D(Re) law of bluff bodies.
   std::optional<GroundDesc> ground;     ///< Empty: no ground plane.
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Reader for gale's plain-text scene format (the seed's export format plus World, Sphere and
+/// Reader for gale's plain-text scene format (the export format of Rhodes (2005) plus World, Sphere and
 /// Cylinder blocks and more keys). docs/scene-format.md documents every block and key.
 ///
 /// Loading is all-or-nothing: any error throws SceneError carrying every `file:line: message`
