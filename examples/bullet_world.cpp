@@ -97,16 +97,9 @@ int run() {
   // gale's part: installs itself in the world's substep callbacks. Its frame is Bullet's body
   // frame (COM origin, principal axes: the box's own axes here).
   gale::BulletAero aero(game.world());
-  gale::Wind wind;
-  wind.velocity = examples::kWind;
-  aero.setWind(wind);
-  gale::SphereAero sphere;
-  sphere.params.radius = Ball::kRadius;
-  const gale::AeroBodyId ballAero = aero.attach(ball, sphere);
-  gale::PlateAero plate;  // normal along the card's z, spanning its x (size a) and y (size b)
-  plate.params.sizeA = Card::kSize.x();
-  plate.params.sizeB = Card::kSize.y();
-  const gale::AeroBodyId cardAero = aero.attach(card, plate);
+  aero.setWind(examples::wind());
+  const gale::AeroBodyId ballAero = aero.attach(ball, Ball::aero());
+  const gale::AeroBodyId cardAero = aero.attach(card, Card::aero());
 
   examples::writeTrajectoryHeader(stdout);
   writeBody(aero.time(), Ball::kName, ball);

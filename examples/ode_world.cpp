@@ -63,16 +63,9 @@ int run() {
 
   // gale's part: the aerodynamics of both bodies, in the ODE body frame (origin at the COM).
   gale::OdeAero aero(world);
-  gale::Wind wind;
-  wind.velocity = examples::kWind;
-  aero.setWind(wind);
-  gale::SphereAero sphere;
-  sphere.params.radius = Ball::kRadius;
-  const gale::AeroBodyId ballAero = aero.attach(ball, sphere);
-  gale::PlateAero plate;  // normal along the card's z, spanning its x (size a) and y (size b)
-  plate.params.sizeA = Card::kSize.x();
-  plate.params.sizeB = Card::kSize.y();
-  const gale::AeroBodyId cardAero = aero.attach(card, plate);
+  aero.setWind(examples::wind());
+  const gale::AeroBodyId ballAero = aero.attach(ball, Ball::aero());
+  const gale::AeroBodyId cardAero = aero.attach(card, Card::aero());
 
   examples::writeTrajectoryHeader(stdout);
   writeBody(aero.time(), Ball::kName, ball);

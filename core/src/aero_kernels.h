@@ -16,8 +16,9 @@ namespace gale {
 namespace detail {
 
 /// A sphere primitive with its fluid-dependent constants worked out once, for repeated
-/// evaluation (AeroWorld shares one between consecutive spheres with equal parameters). sphereDrag and
-/// sphereAero prepare one per call and run the same arithmetic, so both give the same loads.
+/// evaluation (AeroWorld shares one between consecutive spheres with equal parameters).
+/// sphereDrag and sphereAero prepare one per call and run the same arithmetic, so both give the
+/// same loads.
 struct PreparedSphere {
   double radius = 0.1;            ///< m.
   double k = 0.0;                 ///< rho pi r^2 / 2 (kg/m).

@@ -67,7 +67,8 @@ AeroBodyDesc normalised(const AeroBodyDesc& in) {
     p.normal = unit(p.normal, "plate normal");
     requireFinite(p.axisA, "plate axis a");
     const Vec3 inPlane = p.axisA - p.axisA.dot(p.normal) * p.normal;
-    if (!(inPlane.norm() > 1e-9 * p.axisA.norm())) fail("plate axis a must not lie along the normal");
+    if (!(inPlane.norm() > 1e-9 * p.axisA.norm()))
+      fail("plate axis a must not lie along the normal");
     p.axisA = unit(inPlane, "plate axis a");
   }
   return d;
@@ -196,7 +197,8 @@ struct AeroPass {
     const Vec3 n = rot * b.normal, a = rot * b.axisA, c = rot * b.axisB;
     const Fluid& fluid = w.settings_.fluid;
     // The first pass only finds the centre of pressure: no Jacobian.
-    const Vec3 cp = detail::flatPlateLoad(out.relativeWind, p, n, a, c, b.plate, fluid, false).point;
+    const Vec3 cp =
+        detail::flatPlateLoad(out.relativeWind, p, n, a, c, b.plate, fluid, false).point;
     // Second pass with the normal velocity of the centre of pressure just found, so that
     // pitching and rolling are damped where the force acts. The in-plane velocity that rotation
     // adds there (a spinning disc's rim) slides the thin plate along itself and changes only

@@ -49,6 +49,21 @@ void validateShape(const Shape& s) {
        std::to_string(slotGeneration) + (live ? ")" : ", free)"));
 }
 
+// Body and joint slots alike: an id is live when its slot holds a live entry of its generation.
+template <class Slots, class Id>
+bool liveIn(const Slots& slots, Id id) {
+  if (!id.valid() || id.index >= slots.size()) return false;
+  return slots[id.index].live && slots[id.index].generation == id.generation;
+}
+
+// The id of the entry living in `slot`, or a null id when it was removed.
+template <class Id, class Slots>
+Id idIn(const Slots& slots, std::uint32_t slot, const char* what) {
+  if (slot >= slots.size())
+    fail(std::string(what) + "Id: no " + what + " slot " + std::to_string(slot));
+  return slots[slot].live ? Id{slot, slots[slot].generation} : Id{};
+}
+
 }  // namespace
 
 void Backend::setGravity(const Vec3& gravity) {
@@ -128,17 +143,9 @@ void Backend::setBodyState(BodyId body, const BodyState& state) {
   doSetBodyState(body.index, s);
 }
 
-bool Backend::isLive(BodyId body) const {
-  if (!body.valid() || body.index >= bodySlots_.size()) return false;
-  const BodySlot& s = bodySlots_[body.index];
-  return s.live && s.generation == body.generation;
-}
+bool Backend::isLive(BodyId body) const { return liveIn(bodySlots_, body); }
 
-BodyId Backend::bodyId(std::uint32_t slot) const {
-  if (slot >= bodySlots_.size()) fail("bodyId: no body slot " + std::to_string(slot));
-  const BodySlot& s = bodySlots_[slot];
-  return s.live ? BodyId{slot, s.generation} : BodyId{};
-}
+BodyId Backend::bodyId(std::uint32_t slot) const { return idIn<BodyId>(bodySlots_, slot, "body"); }
 
 JointId Backend::createBallJoint(BodyId a, BodyId b, const Vec3& worldAnchor) {
   checkJointBodies(a, b);
@@ -188,16 +195,10 @@ void Backend::removeJoint(JointId joint) {
   removeJointSlot(joint.index);
 }
 
-bool Backend::isLive(JointId joint) const {
-  if (!joint.valid() || joint.index >= jointSlots_.size()) return false;
-  const JointSlot& s = jointSlots_[joint.index];
-  return s.live && s.generation == joint.generation;
-}
+bool Backend::isLive(JointId joint) const { return liveIn(jointSlots_, joint); }
 
 JointId Backend::jointId(std::uint32_t slot) const {
-  if (slot >= jointSlots_.size()) fail("jointId: no joint slot " + std::to_string(slot));
-  const JointSlot& s = jointSlots_[slot];
-  return s.live ? JointId{slot, s.generation} : JointId{};
+  return idIn<JointId>(jointSlots_, slot, "joint");
 }
 
 void Backend::addForceAtPoint(BodyId body, const Vec3& force, const Vec3& worldPoint) {

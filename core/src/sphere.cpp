@@ -173,7 +173,7 @@ void evaluateSpheres(std::span<SphereTask> tasks) {
 }  // namespace detail
 
 // The public primitives run the parts of evaluateSphere inlined (the same arithmetic, so the
-// same loads as AeroModel's prepared path).
+// same loads as AeroWorld's prepared path).
 AeroLoad sphereDrag(const Vec3& vRel, const Vec3& center, const SphereDragParams& p,
                     const Fluid& fluid) {
   AeroLoad load;

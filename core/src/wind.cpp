@@ -51,7 +51,8 @@ double normal(std::uint64_t seed, std::uint64_t stream, std::int64_t k) {
 // `preferred` with its part along the unit `up` removed, normalised; the next world axis when
 // `preferred` is along `up`.
 Vec3 horizontal(const Vec3& up, const Vec3& preferred) {
-  for (const Vec3& axis : std::array<Vec3, 4>{preferred, Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()}) {
+  const std::array<Vec3, 4> candidates{preferred, Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+  for (const Vec3& axis : candidates) {
     const Vec3 h = axis - axis.dot(up) * up;
     if (h.norm() > 1e-6) return h.normalized();
   }

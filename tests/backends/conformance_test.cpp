@@ -59,6 +59,22 @@ void rejects(Call&& call, const std::string& message) {
 
 TEST_P(Conformance, NameMatchesRegistry) { EXPECT_EQ(make()->name(), GetParam()); }
 
+TEST_P(Conformance, GroundLiesAcrossItsUpDirection) {
+  // A Y-up world: gravity along -y, the ground the plane y = 0.5 (up given at any length).
+  auto backend = make();
+  backend->setGravity(Vec3(0, -9.81, 0));
+  rejects([&] { backend->setGround(GroundDesc{0.5, 0.5, 0.0, Vec3::Zero()}); }, "non-zero");
+  rejects([&] { backend->setGround(GroundDesc{0.5, 0.5, 0.0, Vec3(0, std::nan(""), 0)}); },
+          "not finite");
+  backend->setGround(GroundDesc{0.5, 0.5, 0.0, Vec3(0, 3, 0)});
+  const BodyId id = backend->createBody(sphereDesc(0.1, 1.0, Vec3(0.0, 1.5, 0.0)));
+  for (int i = 0; i < 240; ++i) backend->step(1.0 / 60.0);
+  const BodyState s = backend->state(id);
+  EXPECT_NEAR(s.com.y(), 0.6, 1e-3);  // resting on it, the centre one radius above
+  EXPECT_NEAR(s.com.x(), 0.0, 1e-9);
+  EXPECT_NEAR(s.com.z(), 0.0, 1e-9);
+}
+
 TEST_P(Conformance, FreeFallMatchesGravity) {
   // v = g t exactly after n steps of any dt (both engines are semi-implicit Euler in velocity).
   auto backend = make();
@@ -814,6 +830,15 @@ double stateDifference(const BodyState& a, const BodyState& b) {
                    a.orientation.angularDistance(b.orientation)});
 }
 
+// `s` is `s0` after n free steps of dt (s) under gravity (0, 0, -kG): the COM velocity exactly
+// (1e-9 m/s), the COM position within the first-order error of the stepped parabola, g t dt (m).
+void expectBallistic(const BodyState& s0, const BodyState& s, int n, double dt) {
+  const double t = n * dt;
+  const Vec3 g(0, 0, -kG);
+  EXPECT_LT((s.linearVelocity - (s0.linearVelocity + g * t)).norm(), 1e-9);
+  EXPECT_LT((s.com - (s0.com + s0.linearVelocity * t + 0.5 * g * t * t)).norm(), kG * t * dt);
+}
+
 bool isDefaultState(const BodyState& s) {
   return s.position == Vec3::Zero() && s.com == Vec3::Zero() &&
          s.orientation.coeffs() == Quat::Identity().coeffs() &&
@@ -1019,11 +1044,8 @@ TEST_P(Conformance, RemovedJointReleasesAHangingBodyIntoFreeFall) {
   EXPECT_GT(s0.linearVelocity.norm(), 0.5);  // released while swinging
   const int n = 250;
   for (int i = 0; i < n; ++i) backend->step(dt);
-  const double t = n * dt;
-  const Vec3 g(0, 0, -kG);
   const BodyState s = backend->state(ball);
-  EXPECT_LT((s.linearVelocity - (s0.linearVelocity + g * t)).norm(), 1e-9);
-  EXPECT_LT((s.com - (s0.com + s0.linearVelocity * t + 0.5 * g * t * t)).norm(), kG * t * dt);
+  expectBallistic(s0, s, n, dt);
   EXPECT_LT((s.angularVelocity - s0.angularVelocity).norm(), 1e-12);
 }
 
@@ -1069,10 +1091,8 @@ TEST_P(Conformance, SetBodyStateTeleportsAndMotionGoesOnFromThere) {
   const int n = 120;
   for (int i = 0; i < n; ++i) backend->step(dt);
   const double t = n * dt;
-  const Vec3 g(0, 0, -kG);
   const BodyState s = backend->state(id);
-  EXPECT_LT((s.linearVelocity - (target.linearVelocity + g * t)).norm(), 1e-9);
-  EXPECT_LT((s.com - (s0.com + target.linearVelocity * t + 0.5 * g * t * t)).norm(), kG * t * dt);
+  expectBallistic(s0, s, n, dt);
   EXPECT_LT((s.angularVelocity - target.angularVelocity).norm(), 1e-9);
   const Quat turned = Quat(Eigen::AngleAxisd(5.0 * t, spinAxis)) * q;
   EXPECT_LT(s.orientation.angularDistance(turned), 1e-9);

@@ -138,9 +138,11 @@ class AeroWorld {
   /// Replaces the wind (prepared here for this world's up direction; the argument's own
   /// preparation does not matter). Effective from the next call.
   void setWind(const Wind& wind);
+  /// The wind in use (m/s, world), prepared for up(): a copy samples the same field.
   const Wind& wind() const { return wind_; }
   /// Replaces the fluid (density > 0 kg/m^3, viscosity > 0 Pa s, finite; else throws).
   void setFluid(const Fluid& fluid);
+  /// The fluid in use (density kg/m^3, viscosity Pa s).
   const Fluid& fluid() const { return settings_.fluid; }
   /// Replaces gravity (m/s^2, finite); the up direction follows it unless set explicitly.
   void setGravity(const Vec3& gravity);
@@ -148,7 +150,9 @@ class AeroWorld {
   void setUp(std::optional<Vec3> up);
   /// The up direction in use (unit).
   const Vec3& up() const { return up_; }
+  /// Turns the linearly implicit application of the forces on or off (AeroWorldSettings).
   void setStabilise(bool stabilise) { settings_.stabilise = stabilise; }
+  /// The settings in use (fluid, gravity in m/s^2, the up direction if set, stabilise).
   const AeroWorldSettings& settings() const { return settings_; }
 
   /// Fluid velocity (m/s, world) at world point p (m) and time t (s): the wind as this world

@@ -44,29 +44,6 @@ Scene plateScene(std::size_t n) {
   return scene;
 }
 
-void BM_AeroEvaluateSpheres(benchmark::State& state) {
-  const auto n = static_cast<std::size_t>(state.range(0));
-  const Scene scene = particleScene(n, true);
-  const AeroWorld world = makeAeroWorld(scene, false);
-  const std::vector<BodyState> states = variedStates(scene);
-  std::vector<AeroSample> samples;
-  std::vector<AppliedForce> forces;
-  samples.reserve(world.size());
-  forces.reserve(world.size());
-  double t = 0.0;
-  for (auto _ : state) {
-    world.computeForces(states, t, 1.0 / 60.0, forces, &samples);
-    benchmark::DoNotOptimize(samples.data());
-    benchmark::ClobberMemory();
-    t += 1.0 / 60.0;
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(n));
-  state.counters["ns_per_body"] = benchmark::Counter(
-      static_cast<double>(n) * static_cast<double>(state.iterations()) * 1e-9,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(BM_AeroEvaluateSpheres)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
-
 // AeroWorld::computeForces, the whole aero pass of a step: evaluate plus (when stabilising) the
 // linearly implicit correction. Args: N, stabilise (0/1), primitive (0 sphere, 1 plate).
 void BM_AeroForces(benchmark::State& state) {
@@ -93,6 +70,8 @@ void BM_AeroForces(benchmark::State& state) {
 }
 BENCHMARK(BM_AeroForces)
     ->ArgNames({"n", "stabilise", "plate"})
+    ->Args({100, 0, 0})
+    ->Args({1000, 0, 0})
     ->Args({10000, 0, 0})
     ->Args({10000, 1, 0})
     ->Args({1000, 0, 1})
