@@ -1,5 +1,6 @@
 add_library(gale_loaders
   src/body_blocks.cpp
+  src/bounded_file.cpp
   src/diagnostics.cpp
   src/emitter.cpp
   src/joint_blocks.cpp

@@ -7,6 +7,10 @@ function(gale_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main gale_warnings)
   target_compile_definitions(${name} PRIVATE
     GALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GALE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # tests/support/sanitized.h: smaller workloads under the sanitizers, by its rule.
+  if(GALE_SANITIZE)
+    target_compile_definitions(${name} PRIVATE GALE_SANITIZED)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 

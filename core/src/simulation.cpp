@@ -28,20 +28,6 @@ void setValue(NumericalFault& f, const Vec3& v) {
   f.valueSize = 3;
 }
 
-// The largest wind speed (m/s) the wind can reach anywhere (docs/reliability.md, "Numerical
-// faults"): the mean wind times its shear factor 1000 reference heights up, every gust at its
-// peak, and each turbulence component at 6 standard deviations.
-double windBound(const Wind& wind) {
-  double shear = 1.0;
-  if (wind.shear.profile != WindShear::Profile::Uniform)
-    shear = std::max(1.0, wind.shear.factor(wind.shear.groundHeight +
-                                            1000.0 * wind.shear.referenceHeight));
-  double w = wind.velocity.norm() * shear;
-  for (const Gust& g : wind.gusts) w += g.amplitude.norm();
-  if (wind.turbulence) w += 6.0 * std::sqrt(3.0) * wind.turbulence->intensity;
-  return w;
-}
-
 constexpr double kGuardAllowance = 10.0;  // m/s: engines' contact and joint corrections
 constexpr double kGuardFallTime = 1.0;    // s of free fall allowed on top of the elapsed time
 
@@ -96,7 +82,7 @@ void Simulation::rebaseGuard() const {
     spinWeight_[i] = std::sqrt(totalMass / smallest);
   }
   const double v0 = totalMass > 0.0 ? std::sqrt(2.0 * energy / totalMass) : 0.0;
-  guardSpeed_ = 2.0 * windBound(aero_.wind()) + v0 + kGuardAllowance +
+  guardSpeed_ = 2.0 * aero_.wind().speedBound() + v0 + kGuardAllowance +
                 scene_.world.gravity.norm() * kGuardFallTime;
   guardGravity_ = scene_.world.gravity.norm();
   guardSince_ = time_;

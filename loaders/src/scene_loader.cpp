@@ -1,15 +1,14 @@
 #include "gale/loaders/scene_loader.h"
 #include "gale/loaders/scene_overrides.h"
 
-#include <array>
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "apply_overrides.h"
 #include "body_blocks.h"
+#include "bounded_file.h"
 #include "diagnostics.h"
 #include "emitter.h"
 #include "joint_blocks.h"
@@ -118,27 +117,11 @@ LoadedScene loadSceneFile(const std::string& path, const SceneLimits& limits) {
 LoadedScene loadSceneFile(const std::string& path, const SceneLimits& limits,
                           std::span<const SceneOverride> overrides) {
   const std::size_t maxBytes = clamped(limits).bytes;
-  const auto tooLarge = [&path, maxBytes](const std::string& size) {
-    return SceneError({{path, 0, sizeProblem(size, maxBytes)}});
-  };
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(path, ec)) {
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    if (!ec && size > maxBytes) throw tooLarge(std::to_string(size));
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError({{path, 0, "cannot open the scene file"}});
-  // Read no more than one chunk past the limit, whatever the file is (a pipe has no size).
-  std::string text;
-  std::array<char, 1 << 16> chunk;
-  while (text.size() <= maxBytes) {
-    in.read(chunk.data(), chunk.size());
-    const std::streamsize n = in.gcount();
-    if (n <= 0) break;
-    text.append(chunk.data(), static_cast<std::size_t>(n));
-  }
-  if (in.bad()) throw SceneError({{path, 0, "cannot read the scene file"}});
-  if (text.size() > maxBytes) throw tooLarge("over " + std::to_string(maxBytes));
+  const std::string text = readBoundedFile(
+      path, maxBytes, "scene file", [maxBytes](std::optional<std::uintmax_t> size) {
+        return sizeProblem(size ? std::to_string(*size) : "over " + std::to_string(maxBytes),
+                           maxBytes);
+      });
   return parseScene(text, path, limits, overrides);
 }
 

@@ -5,10 +5,11 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <vector>
+
+#include "bounded_file.h"
 
 namespace gale {
 
@@ -210,25 +211,13 @@ std::shared_ptr<const WindGrid> loadWindGridFile(const std::string& path, std::s
   // Not a device or a pipe, which could be endless or block.
   if (!std::filesystem::is_regular_file(path, ec))
     throw SceneError({{path, 0, "the wind grid file is not a regular file"}});
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > maxBytes)
-    throw SceneError({{path, 0, "wind grid file of " + std::to_string(size) +
-                                    " bytes is larger than the limit of " +
-                                    std::to_string(maxBytes)}});
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError({{path, 0, "cannot open the wind grid file"}});
-  std::string text;
-  std::array<char, 1 << 16> chunk;
-  while (text.size() <= maxBytes) {
-    in.read(chunk.data(), chunk.size());
-    const std::streamsize n = in.gcount();
-    if (n <= 0) break;
-    text.append(chunk.data(), static_cast<std::size_t>(n));
-  }
-  if (in.bad()) throw SceneError({{path, 0, "cannot read the wind grid file"}});
-  if (text.size() > maxBytes)
-    throw SceneError({{path, 0, "wind grid file is larger than the limit of " +
-                                    std::to_string(maxBytes) + " bytes"}});
+  const std::string text = loaders::detail::readBoundedFile(
+      path, maxBytes, "wind grid file", [maxBytes](std::optional<std::uintmax_t> size) {
+        if (size)
+          return "wind grid file of " + std::to_string(*size) +
+                 " bytes is larger than the limit of " + std::to_string(maxBytes);
+        return "wind grid file is larger than the limit of " + std::to_string(maxBytes) + " bytes";
+      });
   auto grid = std::make_shared<WindGrid>(parseWindGrid(text, path));
   grid->source = path;
   return grid;

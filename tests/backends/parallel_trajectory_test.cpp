@@ -12,6 +12,7 @@
 
 #include "gale/backends/registry.h"
 #include "gale/core/simulation.h"
+#include "sanitized.h"
 #include "scene_builders.h"
 
 namespace gale {
@@ -59,7 +60,9 @@ TEST_P(ParallelTrajectory, IsBitwiseTheSameForAnyThreadCount) {
     options.threads = threads;
     Simulation sim(scene, *engine, options);
     std::vector<BodyState> trajectory;
-    for (int k = 0; k < 90; ++k) {
+    // 1.5 s; 0.5 s in the sanitizer build (tests/support/sanitized.h), still bitwise the same.
+    const int steps = testing::unlessSanitized(90, 30);
+    for (int k = 0; k < steps; ++k) {
       sim.step(1.0 / 60.0);
       if (k % 10 == 9) trajectory.insert(trajectory.end(), sim.states().begin(), sim.states().end());
     }

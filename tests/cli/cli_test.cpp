@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +22,7 @@
 #include "cli_run.h"
 
 #include "gale/backends/registry.h"
+#include "gale/core/math.h"
 #if GALE_HAVE_RENDER
 #include "gale/render/renderer.h"
 #endif
@@ -175,6 +177,63 @@ TEST(Cli, StatsAccountForTheWholeRun) {
   EXPECT_GE(number("other"), -1e-6) << r.output;  // printed to 1e-6 s
   // The wall time is printed to 1e-6 s, so the rate is known to about 0.3 % on a fast run.
   EXPECT_NEAR(number("steps per second"), 30.0 / wall, 0.01 * 30.0 / wall) << r.output;
+}
+
+// Rotational kinetic energy (J) 0.5 w . I w of a CSV row (t,body,x,y,z,qw,qx,qy,qz,...,wx,wy,wz)
+// of a solid box of mass `m` (kg) and edges `edges` (m) along its local x, y, z.
+double boxSpinEnergy(const std::vector<std::string>& row, double m, const gale::Vec3& edges) {
+  const gale::Quat q(std::stod(row[5]), std::stod(row[6]), std::stod(row[7]), std::stod(row[8]));
+  const gale::Vec3 w(std::stod(row[12]), std::stod(row[13]), std::stod(row[14]));
+  const gale::Vec3 sq = edges.cwiseProduct(edges);
+  const gale::Vec3 moments =
+      m / 12.0 * gale::Vec3(sq.y() + sq.z(), sq.x() + sq.z(), sq.x() + sq.y());
+  const gale::Vec3 wBody = q.normalized().conjugate() * w;
+  return 0.5 * wBody.dot(moments.cwiseProduct(wBody));
+}
+
+// --engine-rotation hands a free body's rotation to the engine instead of gale's free-rotation
+// step (docs/reliability.md, "Free rotation"). A box with three different principal moments
+// (0.5 x 0.35 x 0.2 m, 3 kg) tumbling about no principal axis, without aerodynamics or
+// gravity: the torque-free rotation keeps 0.5 w . I w, which gale's step does to 1e-4 over 3 s
+// (1.4e-5 over 10 s in the validation report), and the engine's own step does not do the same,
+// so the two runs differ.
+TEST(CliRun, EngineRotationLeavesTheTumbleToTheEngine) {
+  const std::filesystem::path dir = gale::testing::scratchDir("engine_rotation");
+  const std::string scenePath = (dir / "tumble.scene").string();
+  {
+    std::ofstream out(scenePath);
+    out << "World\nGravity: (0, 0, 0)\n\n"
+           "Box\nName: Tumbler\nWidth: 0.5\nLength: 0.35\nHeight: 0.2\nMass: 3\n"
+           "Position: (0, 0, 10)\nAngularVelocity: (2, 4, 1)\n";
+  }
+  const double mass = 3.0;
+  const gale::Vec3 edges(0.5, 0.35, 0.2);
+  const std::string backend = gale::testing::firstBackend();
+  const std::string base = "run " + scenePath + " -b " + backend + " --duration 3 -q --csv ";
+  const std::string freeCsv = (dir / "free.csv").string();
+  const std::string engineCsv = (dir / "engine.csv").string();
+  const Result galeRun = run(base + freeCsv);
+  const Result engineRun = run(base + engineCsv + " --engine-rotation");
+  ASSERT_EQ(galeRun.status, 0) << galeRun.output;
+  ASSERT_EQ(engineRun.status, 0) << engineRun.output;
+  const auto freeRows = readCsv(freeCsv), engineRows = readCsv(engineCsv);
+  ASSERT_GT(freeRows.size(), 2u);
+  ASSERT_EQ(engineRows.size(), freeRows.size());
+  const auto& first = freeRows[1];
+  const auto& last = freeRows.back();
+  EXPECT_EQ(engineRows[1], first);  // the same initial state
+  const double e0 = boxSpinEnergy(first, mass, edges);
+  EXPECT_NEAR(e0, 0.5 * (0.040625 * 4.0 + 0.0725 * 16.0 + 0.093125 * 1.0), 1e-12);
+  EXPECT_NEAR(boxSpinEnergy(last, mass, edges), e0, 1e-4 * e0);
+  // The engines' own steps lose energy on this tumble (ODE 10.2 %, Bullet 25.0 % over 10 s,
+  // docs/reliability.md, "Free rotation"): the flag did reach the engine.
+  EXPECT_LT(boxSpinEnergy(engineRows.back(), mass, edges), (1.0 - 1e-3) * e0);
+  // The engine's rotation step ends the run elsewhere: some orientation or spin component differs.
+  double largest = 0.0;
+  for (int c = 5; c < 15; ++c)
+    largest = std::max(largest, std::abs(std::stod(engineRows.back()[c]) - std::stod(last[c])));
+  EXPECT_GT(largest, 1e-6);
+  EXPECT_NE(run("run --help").output.find("--engine-rotation"), std::string::npos);
 }
 
 TEST(CliTunnel, SquarePlatePolarIsContinuousWithBroadsideValues) {

@@ -17,7 +17,7 @@ gale_add_test(core_parallel_aero_test
 # Its own program: it replaces the global operator new to count allocations.
 gale_add_test(core_allocation_test
   SOURCES allocation_test.cpp
-  LIBS gale_test_support gale::core)
+  LIBS gale_allocation_counter gale_test_support gale::core)
 # The stiff parts of the linearly implicit step; it checks a private kernel of gale_core too.
 gale_add_test(core_stiff_load_test
   SOURCES stiff_load_test.cpp
@@ -26,4 +26,4 @@ target_include_directories(core_stiff_load_test PRIVATE ${PROJECT_SOURCE_DIR}/co
 # Sampling the wind allocates nothing; its own program (it replaces the global operator new).
 gale_add_test(core_wind_allocation_test
   SOURCES wind_allocation_test.cpp
-  LIBS gale::core)
+  LIBS gale_allocation_counter gale::core)

@@ -1,36 +1,15 @@
 // Simulation::step allocates nothing once running: every buffer of the aerodynamic pass is sized
-// on the first step. Counted with a replacement global operator new (this file is its own test
-// program so the replacement affects nothing else).
+// on the first step. Counted with the replacement global operator new of
+// tests/support/allocation_counter.cpp (this file is its own test program so the replacement
+// affects nothing else).
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
 #include "gale/core/simulation.h"
 #include "fake_backend.h"
-
-namespace {
-
-std::atomic<bool> gCounting{false};
-std::atomic<long> gAllocations{0};
-
-void* countedAlloc(std::size_t size) {
-  if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return countedAlloc(size); }
-void* operator new[](std::size_t size) { return countedAlloc(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace gale {
 namespace {
@@ -71,11 +50,9 @@ long allocationsOverSteps(Scene scene, SimulationOptions options) {
   testing::FakeBackend backend({.moves = false});
   Simulation sim(std::move(scene), backend, options);
   sim.step(1.0 / 60.0);  // the first step may size the buffers
-  gAllocations = 0;
-  gCounting = true;
+  testing::startCountingAllocations();
   for (int k = 0; k < 200; ++k) sim.step(1.0 / 60.0);
-  gCounting = false;
-  return gAllocations.load();
+  return testing::stopCountingAllocations();
 }
 
 TEST(NoAllocationPerStep, UniformWind) {
@@ -118,12 +95,11 @@ TEST(NoAllocationPerStep, ThreeThreadsTurbulentShearedGustyWind) {
 }
 
 TEST(NoAllocationPerStep, CountingWorks) {
-  gAllocations = 0;
-  gCounting = true;
+  testing::startCountingAllocations();
   auto* p = new std::vector<int>(100);
-  gCounting = false;
+  const long counted = testing::stopCountingAllocations();
   delete p;
-  EXPECT_GE(gAllocations.load(), 1);
+  EXPECT_GE(counted, 1);
 }
 
 }  // namespace

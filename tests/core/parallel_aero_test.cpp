@@ -16,6 +16,7 @@
 #include "gale/core/aero_world.h"
 #include "gale/core/shape.h"
 #include "gale/core/simulation.h"
+#include "sanitized.h"
 
 namespace gale {
 namespace {
@@ -250,7 +251,9 @@ TEST(ParallelAeroWorld, SimulationTrajectoriesAreBitwiseTheSameForAnyThreadCount
     SimulationOptions options;
     options.threads = threads;
     Simulation sim(scene, backend, options);
-    for (int k = 0; k < 60; ++k) sim.step(1.0 / 60.0);
+    // 1 s; 0.25 s in the sanitizer build (tests/support/sanitized.h), still bitwise the same.
+    const int steps = testing::unlessSanitized(60, 15);
+    for (int k = 0; k < steps; ++k) sim.step(1.0 / 60.0);
     return std::vector<BodyState>(sim.states().begin(), sim.states().end());
   };
   const std::vector<BodyState> expected = run(1);

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "gale/core/aero.h"
 #include "gale/core/wind_tunnel.h"
+#include "sanitized.h"
 #include "scene_builders.h"
 
 namespace gale {
@@ -69,7 +71,11 @@ double largestStep(AtStep at, int steps) {
 }
 
 TEST(PlatePolar, ContinuousInAlphaAndBetaAtEveryTenthOfADegree) {
-  for (const double aspect : {0.5, 1.0, 2.0, 6.0}) {
+  // The sanitizer build sweeps the two extreme aspect ratios only (tests/support/sanitized.h):
+  // the same bound on every step of each sweep it runs.
+  const std::vector<double> aspects = testing::unlessSanitized(
+      std::vector<double>{0.5, 1.0, 2.0, 6.0}, std::vector<double>{0.5, 6.0});
+  for (const double aspect : aspects) {
     const Scene scene = plateScene(aspect);
     for (const double beta : {0.0, 20.0, 44.6, 45.0, 60.0, 90.0, 135.0, -30.0}) {
       const double worst = largestStep(

@@ -1,6 +1,9 @@
 // Simulation's orchestration, checked with the fake engine recording what it is handed: where
 // forces act, the relative wind including omega x r, exactly one step per call.
 
+#include <functional>
+#include <memory>
+
 #include <gtest/gtest.h>
 
 #include "gale/core/simulation.h"
@@ -83,6 +86,41 @@ TEST(Simulation, PlateUsesItsTwoLargestSizesAndActsAtTheCentreOfPressure) {
   EXPECT_LT((backend.forces[0].force - expected.force).norm(), 1e-12);
   EXPECT_LT(backend.forces[0].point.x(), -0.4);  // near the quarter chord, upstream of the centre
   EXPECT_GT(backend.forces[0].force.z(), 0.0);   // lifts toward the side the air moves to
+}
+
+// A 0.2 kg sphere of radius 0.1 m at rest 100 m up, where the wind's only part is a 400 m/s
+// updraft from `field`. The divergence bound adds the field twice: f (2 W + V0 + 10 + |g| 1 s)
+// with f = 10, W = 400 m/s, V0 = 0 (docs/reliability.md, "Numerical faults"). Quadratic drag
+// carries the sphere up towards 400 m/s (dv/dt = k (W - v)^2, k = rho Cd A / (2 m), about
+// 0.04 / m): after 1 s it moves at over 300 m/s, faster than the bound of a wind without the
+// field, 10 (10 + 9.81 (1 + t)) = 296 m/s at t = 1 s, so a bound that missed the field stops
+// the run.
+void updraftDoesNotTripTheGuard(const std::function<void(Wind&)>& field) {
+  Scene scene;
+  field(scene.world.wind);
+  scene.bodies.push_back(testing::sphereBody("ball", 0.1, 0.2, Vec3(0, 0, 100)));
+  FakeBackend backend;
+  Simulation sim(scene, backend);
+  const BodyId ball = backend.bodyId(0);
+  EXPECT_NEAR(sim.divergenceBound(ball, 0.0).speed, 10.0 * (2.0 * 400.0 + 10.0 + 9.81), 1e-9);
+  for (int k = 0; k < 60; ++k) sim.step(1.0 / 60.0);
+  EXPECT_EQ(sim.fault(), nullptr);
+  const double speed = sim.states()[ball.index].linearVelocity.norm();
+  EXPECT_GT(speed, 10.0 * (10.0 + 9.81 * (1.0 + sim.time())));
+  EXPECT_LT(speed, 400.0);
+}
+
+TEST(DivergenceGuard, CountsAThermal) {
+  updraftDoesNotTripTheGuard(
+      [](Wind& w) { w.thermals.push_back(Thermal{Vec3::Zero(), 50.0, 400.0}); });
+}
+
+TEST(DivergenceGuard, CountsAGriddedWind) {
+  updraftDoesNotTripTheGuard([](Wind& w) {
+    auto grid = std::make_shared<WindGrid>();
+    grid->values = {Vec3(0, 0, 400)};  // one node: the same wind everywhere
+    w.grid = grid;
+  });
 }
 
 }  // namespace

@@ -1,36 +1,15 @@
 // Sampling the wind allocates nothing: the turbulence's chunk cache is allocated when it is
-// made, the grid and the local fields are plain data. Counted with a replacement global
-// operator new (this file is its own test program so the replacement affects nothing else).
+// made, the grid and the local fields are plain data. Counted with the replacement
+// global operator new of tests/support/allocation_counter.cpp (this file is its own test program
+// so the replacement affects nothing else).
 
-#include <atomic>
-#include <cstdlib>
 #include <memory>
-#include <new>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.h"
 #include "gale/core/wind.h"
-
-namespace {
-
-std::atomic<bool> gCounting{false};
-std::atomic<long> gAllocations{0};
-
-void* countedAlloc(std::size_t size) {
-  if (gCounting.load(std::memory_order_relaxed)) gAllocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) { return countedAlloc(size); }
-void* operator new[](std::size_t size) { return countedAlloc(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace gale {
 namespace {
@@ -39,15 +18,14 @@ namespace {
 // way) and returns the allocations made meanwhile.
 long allocationsWhileSampling(const Wind& w) {
   Vec3 sum = Vec3::Zero();
-  gAllocations = 0;
-  gCounting = true;
+  testing::startCountingAllocations();
   for (int k = 0; k < 20000; ++k) {
     const double t = 0.1 * k;
     sum += w.at(Vec3(0.1 * k - 1000.0, 0.37 * (k % 50), 2.0 + (k % 7)), t);
   }
-  gCounting = false;
+  const long counted = testing::stopCountingAllocations();
   EXPECT_TRUE(sum.allFinite());
-  return gAllocations.load();
+  return counted;
 }
 
 TEST(NoAllocationPerSample, IsotropicAndMilTurbulence) {
@@ -83,12 +61,11 @@ TEST(NoAllocationPerSample, GridAndLocalFields) {
 }
 
 TEST(NoAllocationPerSample, CountingWorks) {
-  gAllocations = 0;
-  gCounting = true;
+  testing::startCountingAllocations();
   auto* p = new std::vector<int>(100);
-  gCounting = false;
+  const long counted = testing::stopCountingAllocations();
   delete p;
-  EXPECT_GE(gAllocations.load(), 1);
+  EXPECT_GE(counted, 1);
 }
 
 }  // namespace

@@ -2,6 +2,9 @@
 # Also Bullet itself: the tests reach the native handles (BulletBackend::world(), rigidBody()).
 gale_add_test(bullet_backend_test SOURCES bullet_backend_test.cpp
   LIBS gale_test_support gale::bullet gale::core PkgConfig::GALE_BULLET)
+# The redone step: a direct solve that ends non-finite is taken again with sequential impulses.
+gale_add_test(bullet_fallback_test SOURCES bullet_fallback_test.cpp
+  LIBS gale_test_support gale::bullet gale::core PkgConfig::GALE_BULLET)
 
 # BulletAero (header-only glue) on game-made double-precision Bullet worlds, against BulletBackend
 # through Simulation.
