@@ -78,14 +78,107 @@ btTransform makeTransform(const Quat& rotation, const Vec3& origin) {
 // 47 rad/s, and a frisbee's precession would be slowed by the same factor. This override does the
 // same update (origin += v dt; orientation = exp(omega dt) * orientation, the velocities being
 // the ones the solver just produced, i.e. semi-implicit Euler) without the clamp. It drops the
-// base class's continuous-collision clamping and speculative-contact restitution, neither of
-// which this adapter enables (no CCD motion threshold is ever set, and
-// m_applySpeculativeContactRestitution stays false).
+// base class's clamping of a continuous-collision motion to its time of impact and its
+// speculative-contact restitution (m_applySpeculativeContactRestitution stays false): continuous
+// collision is done by the predictive contacts of createPredictiveContacts below, which the
+// solver keeps from closing by more than their distance in the step.
+//
+// Continuous collision. Contacts are found at the start of a step, so a body that moves more than
+// about its own size plus an obstacle's thickness in one step can pass through the obstacle
+// without ever overlapping it: a 1 cm ball at 50 m/s moves 0.83 m a step at 1/60 s and went
+// through a 5 mm static wall. Every dynamic body therefore gets Bullet's continuous-collision
+// settings (doCreateBody, ccdRadius): when its motion over a step would exceed its motion
+// threshold, a sphere of its swept radius is swept from its COM to where the step would take it,
+// and the first object hit gets a predictive contact (one at a positive distance, which the solver
+// lets close by no more than that distance in the step). This override differs from Bullet's
+// own createPredictiveContacts in two ways: the ground plane is not swept against (a half-space
+// cannot be passed through, its discrete contact always pushes back out, and that contact keeps
+// the restitution, so a ball bouncing on the ground bounces as before), and the penetration
+// tolerated without a predictive contact is the body's swept radius instead of Bullet's fixed
+// 0.04 m (m_allowedCcdPenetration), which would let a 1 cm ball pass a 1 mm plate.
 class ExactDynamicsWorld final : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
 
+  // The predictive contacts live from one step's collision pass to the next one's; Bullet's own
+  // destructor does not free them (those the dispatcher's pool could not hold come from the
+  // heap), and between steps they would name a body removed since. So they go when a body does
+  // and before the world (the dispatcher is still alive then: Impl destroys it after the world).
+  ~ExactDynamicsWorld() override { releasePredictiveContacts(); }
+  void releasePredictive() { releasePredictiveContacts(); }
+
  protected:
+  void createPredictiveContacts(btScalar timeStep) override {
+    releasePredictiveContacts();
+    btTransform predicted;
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* body = m_nonStaticRigidBodies[i];
+      body->setHitFraction(1.0);
+      if (!body->isActive() || body->isStaticOrKinematicObject()) continue;
+      const double threshold2 = body->getCcdSquareMotionThreshold();
+      if (threshold2 == 0.0) continue;
+      body->predictIntegratedTransform(timeStep, predicted);
+      const btVector3 from = body->getWorldTransform().getOrigin();
+      const btVector3 motion = predicted.getOrigin() - from;
+      if (!(motion.length2() > threshold2)) continue;
+      SweepCallback sweep(body, from, predicted.getOrigin(), m_dispatcher1);
+      sweep.allowedPenetration = body->getCcdSweptSphereRadius();
+      sweep.m_collisionFilterGroup = body->getBroadphaseProxy()->m_collisionFilterGroup;
+      sweep.m_collisionFilterMask = body->getBroadphaseProxy()->m_collisionFilterMask;
+      btSphereShape sphere(body->getCcdSweptSphereRadius());
+      const btTransform to(body->getWorldTransform().getBasis(), predicted.getOrigin());
+      convexSweepTest(&sphere, body->getWorldTransform(), to, sweep);
+      if (!sweep.hasHit() || !(sweep.m_closestHitFraction < 1.0)) continue;
+      // As Bullet's own: one point at the COM, at the distance along the hit normal that the
+      // sphere travelled before touching, with the pair's friction and no restitution.
+      const btVector3 travel = motion * sweep.m_closestHitFraction;
+      const double distance = travel.dot(-sweep.m_hitNormalWorld);
+      const btCollisionObject* hit = sweep.m_hitCollisionObject;
+      btPersistentManifold* manifold = m_dispatcher1->getNewManifold(body, hit);
+      m_predictiveManifolds.push_back(manifold);
+      const btVector3 pointB = from + travel;
+      const btManifoldPoint point(btVector3(0, 0, 0), hit->getWorldTransform().inverse() * pointB,
+                                  sweep.m_hitNormalWorld, distance);
+      btManifoldPoint& added = manifold->getContactPoint(manifold->addManifoldPoint(point, true));
+      added.m_combinedRestitution = 0.0;
+      added.m_combinedFriction = gCalculateCombinedFrictionCallback(body, hit);
+      added.m_positionWorldOnA = from;
+      added.m_positionWorldOnB = pointB;
+    }
+  }
+
+ private:
+  // The first object a body's swept sphere hits: not the body itself, nor anything it does not
+  // collide with (a jointed partner, a filtered object), nor the ground plane, and only when the
+  // step moves the sphere into the object's surface by more than `allowedPenetration` (m).
+  struct SweepCallback final : btCollisionWorld::ClosestConvexResultCallback {
+    SweepCallback(const btCollisionObject* body, const btVector3& from, const btVector3& to,
+                  btDispatcher* pairDispatcher)
+        : ClosestConvexResultCallback(from, to), self(body), dispatcher(pairDispatcher) {}
+
+    bool needsCollision(btBroadphaseProxy* proxy) const override {
+      const auto* other = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+      if (other == self || !ClosestConvexResultCallback::needsCollision(proxy)) return false;
+      if (other->getCollisionShape()->getShapeType() == STATIC_PLANE_PROXYTYPE) return false;
+      return dispatcher->needsResponse(self, other);
+    }
+
+    btScalar addSingleResult(btCollisionWorld::LocalConvexResult& result,
+                             bool normalInWorldSpace) override {
+      const btCollisionObject* other = result.m_hitCollisionObject;
+      if (other == self || !other->hasContactResponse()) return 1.0;
+      const btVector3 normal = normalInWorldSpace
+                                   ? result.m_hitNormalLocal
+                                   : other->getWorldTransform().getBasis() * result.m_hitNormalLocal;
+      if (normal.dot(m_convexToWorld - m_convexFromWorld) >= -allowedPenetration) return 1.0;
+      return ClosestConvexResultCallback::addSingleResult(result, normalInWorldSpace);
+    }
+
+    const btCollisionObject* self;
+    btDispatcher* dispatcher;
+    double allowedPenetration = 0.0;  // m
+  };
+
   void integrateTransforms(btScalar timeStep) override {
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
       btRigidBody* body = m_nonStaticRigidBodies[i];
@@ -163,6 +256,29 @@ std::unique_ptr<btCollisionShape> makeShape(const Shape& shape) {
           btVector3(shape.radius, shape.radius, 0.5 * shape.length));
   }
   return nullptr;  // unreachable: the base class validated the type
+}
+
+// The radius (m) of the largest sphere about the centre of mass `com` (reference frame) inside
+// `shape`, 0 when the COM is not inside it: a body's continuous-collision swept radius and motion
+// threshold. A body that moves less than it in a step overlaps whatever it meets before its COM
+// can cross the obstacle's middle (about a 5 mm plate: a 1 cm ball moves 5 mm), so the discrete
+// contact pushes it back the way it came; one that moves more gets its step swept. A 0.1 mm card
+// has 0.05 mm: it is swept whenever it moves faster than 3 mm/s.
+double ccdRadius(const Shape& shape, const Vec3& com) {
+  const Vec3 local = shape.orientation.conjugate() * (com - shape.center);
+  double r = 0.0;
+  switch (shape.type) {
+    case ShapeType::Box:
+      r = (0.5 * shape.size - local.cwiseAbs()).minCoeff();
+      break;
+    case ShapeType::Sphere:
+      r = shape.radius - local.norm();
+      break;
+    case ShapeType::Cylinder:
+      r = std::min(shape.radius - local.head<2>().norm(), 0.5 * shape.length - std::abs(local.z()));
+      break;
+  }
+  return std::max(r, 0.0);
 }
 
 }  // namespace
@@ -586,6 +702,13 @@ void BulletBackend::doCreateBody(const BodyDesc& desc, std::uint32_t slot) {
     // keeps thin spinning plates stable where the explicit variant adds energy (test
     // SpinningPlateStaysStable). This also leaves BT_DISABLE_WORLD_GRAVITY clear.
     body.rigid->setFlags(BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+    // Continuous collision (ExactDynamicsWorld): a step that would move the COM farther than the
+    // inscribed radius about it is swept with a sphere of that radius.
+    const double ccd = ccdRadius(desc.shape, desc.comOffset);
+    if (ccd > 0.0) {
+      body.rigid->setCcdMotionThreshold(ccd);
+      body.rigid->setCcdSweptSphereRadius(ccd);
+    }
   }
   m.world->addRigidBody(body.rigid.get());
   storeAt(m.bodies, slot, std::move(body));
@@ -600,6 +723,7 @@ void BulletBackend::doRemoveBody(std::uint32_t slot) {
     m.deepestA = m.deepestB = nullptr;
   }
   m.detachGameConstraints(*body.rigid);
+  m.world->releasePredictive();  // They are made again at the next step.
   // Also drops its broadphase pairs and their contact manifolds.
   m.world->removeRigidBody(body.rigid.get());
   // Destroyed at the end of this scope in reverse member order: the rigid body, then its shapes.

@@ -76,6 +76,13 @@ constexpr dReal kBounceVelocity = 0.1;
 // Most contacts generated per geom pair: a box face on a plane needs 4, a little spare for
 // box-box edges.
 constexpr int kMaxContactsPerPair = 8;
+// ODE has no continuous collision: contacts are found where the bodies are at the start of a
+// step. A body of half-size r across a static plate of thickness T is pushed back the way it
+// came only while its centre is in front of the plate's middle when the overlap is first found,
+// which every step catches up to v = (r + T / 2) / dt (0.45 m/s for a 1 cm ball and a 5 mm wall
+// at 60 Hz); faster, it may come out through the far face or never overlap the plate at all. The
+// ground plane is a half-space and has no such limit. Measured and tested in
+// docs/reliability.md, "Thin and fast bodies" (tests/backends/thin_body_test.cpp).
 
 // Solver choice, made again every step from that step's contact count.
 // dWorldStep solves each island of touching or jointed bodies directly (Dantzig LCP on a dense

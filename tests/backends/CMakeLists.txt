@@ -33,3 +33,7 @@ gale_add_test(constraint_test SOURCES constraint_test.cpp
 # The aerodynamic pass on 1, 2, 3 and 8 threads: bitwise the same trajectories on every backend.
 gale_add_test(parallel_trajectory_test SOURCES parallel_trajectory_test.cpp
               LIBS gale_test_support gale::backends gale::core PkgConfig::GALE_TBB)
+
+# Thin cards on the ground and small fast bodies against thin walls, on every backend.
+gale_add_test(thin_body_test SOURCES thin_body_test.cpp
+              LIBS gale_test_support gale::backends gale::core)
