@@ -41,16 +41,39 @@ struct AeroWorld::Workers {
   std::vector<Wind> winds;  // empty: the wind is shared (no turbulence)
 };
 
-AeroWorld::WorkersHandle::WorkersHandle() = default;
-AeroWorld::WorkersHandle::WorkersHandle(const WorkersHandle& other)
-    : p(other.p ? std::make_unique<Workers>(*other.p) : nullptr) {}
-AeroWorld::WorkersHandle::WorkersHandle(WorkersHandle&&) noexcept = default;
-AeroWorld::WorkersHandle& AeroWorld::WorkersHandle::operator=(const WorkersHandle& other) {
-  if (this != &other) p = other.p ? std::make_unique<Workers>(*other.p) : nullptr;
-  return *this;
-}
-AeroWorld::WorkersHandle& AeroWorld::WorkersHandle::operator=(WorkersHandle&&) noexcept = default;
-AeroWorld::WorkersHandle::~WorkersHandle() = default;
+// The joint groups (setJoints) and the stabiliser's scratch for them (docs/aerodynamics.md,
+// "Stability: jointed bodies"). Built when the joints or the bodies change, used by
+// computeForces without allocating.
+struct AeroWorld::Joints {
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<AeroJoint> joints;       // axes unit
+  std::vector<AeroJointBody> bodies;   // the joints' dynamic bodies
+  // A stabiliser load of one primitive of a grouped body, written by the per-primitive pass.
+  struct Load {
+    StiffLoad load;
+    std::uint32_t output = 0;  // position in computeForces' outputs
+    std::uint32_t member = 0;  // the body's position in its group
+    BodyId body;
+    Vec3 point = Vec3::Zero();
+  };
+  struct Group {
+    std::vector<std::uint32_t> members;  // indices into `bodies`
+    std::vector<std::uint32_t> joints;   // indices into `joints`
+    std::vector<std::uint32_t> loads;    // indices into `loads`
+    std::vector<std::uint32_t> jointA, jointB;  // per joint: member of a, of b (kNone: world)
+    Eigen::Index rows = 0;
+    // Scratch, sized when the group is built.
+    Eigen::MatrixXd g, y, schur;
+    Eigen::VectorXd rhs, z, lambda, r;
+    std::vector<Mat6> block;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  };
+  std::vector<Group> groups;
+  // Per binding of each kind: its index into `loads`, or kNone (not grouped).
+  std::vector<std::uint32_t> sphereLoad, cylinderLoad, plateLoad;
+  std::vector<Load> loads;
+  bool dirty = true;
+};
 
 namespace {
 
@@ -154,7 +177,29 @@ struct AeroPass {
   struct Ctx {
     const World& w;
     const Wind& wind;
+    World::Joints* joints = nullptr;  // the joint groups, when the stabiliser uses them
   };
+
+  // The group load slot of binding i of a kind (its per-binding index vector), or null when
+  // the binding's body is not stepped with a joint group.
+  using LoadIndex = std::vector<std::uint32_t> World::Joints::*;
+  static World::Joints::Load* grouped(const Ctx& c, LoadIndex kind, std::size_t i) {
+    if (!c.joints) return nullptr;
+    const std::uint32_t l = (c.joints->*kind)[i];
+    return l == World::Joints::kNone ? nullptr : &c.joints->loads[l];
+  }
+
+  // Records a grouped primitive's load for the group pass; the force handed over is written
+  // there. Until then the output holds the unstabilised load.
+  static void record(World::Joints::Load& slot, const AeroLoad& load, const BodyState& s,
+                     const Mat3& implicitJacobian) {
+    slot.load = StiffLoad{};
+    slot.load.force = load.force;
+    slot.load.torque = load.torque;
+    slot.load.arm = load.point - s.com;
+    slot.load.jacobian = implicitJacobian;
+    slot.point = load.point;
+  }
 
   static const BodyState& stateOf(std::span<const BodyState> states, BodyId body) {
     if (body.index >= states.size())
@@ -207,7 +252,9 @@ struct AeroPass {
       const BodyState& s = only ? *only : states[b.body.index];
       const AeroSample& sample = samples[i];
       Vec3 f = sample.load.force;
-      if (w.settings_.stabilise) {
+      if (World::Joints::Load* slot = grouped(c, &World::Joints::sphereLoad, first + i)) {
+        record(*slot, sample.load, s, sample.load.jacobian);
+      } else if (w.settings_.stabilise) {
         if (sample.load.point == s.com) {
           f = atCom(sample.load.force, tasks[i].jacobian, b.invMass, dt, w.settings_.gravity);
         } else {
@@ -254,6 +301,11 @@ struct AeroPass {
     }
     out.load = cylinderAero(out.relativeWind, p, axis, s.angularVelocity, b.cylinder,
                             w.settings_.fluid);
+    if (World::Joints::Load* slot = grouped(c, &World::Joints::cylinderLoad, i)) {
+      record(*slot, out.load, s, dissipativePart(out.load.jacobian));
+      force = {b.body, out.load.force, out.load.point, out.load.torque};
+      return;
+    }
     const Vec3 f = w.settings_.stabilise ? stabilised(w, out, s, w.cylinderMass_[i], false, dt)
                                          : out.load.force;
     force = {b.body, f, out.load.point, out.load.torque};
@@ -362,9 +414,118 @@ struct AeroPass {
     load.jacobian = dissipativePart(jac) + 0.5 * (jac - jac.transpose());
     load.stiffness = stepStiffness(plateStiffness(c, b, s, pose, t), invInertiaWorld);
     if (countsAddedMass(w)) load.addedMass = plateAddedMass(w, b, s, pose);
+    if (World::Joints::Load* slot = grouped(c, &World::Joints::plateLoad, i)) {
+      slot->load = load;
+      slot->point = out.load.point;
+      force = {b.body, out.load.force, out.load.point, out.load.torque};
+      return;
+    }
     const RigidMotion body{m.mass, rot * m.inertia * rot.transpose(), s.angularVelocity};
     const ForceAndTorque applied = stabilisedLoad(load, body, dt, w.settings_.gravity);
     force = {b.body, applied.force, out.load.point, applied.torque};
+  }
+
+  // The linearly implicit step of one group of jointed bodies (docs/aerodynamics.md,
+  // "Stability: jointed bodies"): with x = du / dt the stacked changes of the members'
+  // (v, omega) over the step, A the block-diagonal step matrix of stabilisedLoad summed over
+  // each member's primitives, b their loads plus gravity and C the joints' velocity rows,
+  //
+  //     A x = b + C^T lambda,   C (u + dt x) = 0,
+  //
+  // solved through the Schur complement C A^-1 C^T (m x m, m the joint rows). Each primitive
+  // is handed its load linearised at the end of the step, G - (M_a + dt T^T J T - dt^2 S) x.
+  static void group(const World& w, World::Joints& js, World::Joints::Group& g,
+                    std::span<const BodyState> states, double dt, AppliedForce* forces) {
+    const std::size_t n = g.members.size();
+    const Vec3& gravity = w.settings_.gravity;
+    for (std::size_t k = 0; k < n; ++k) {
+      const AeroJointBody& body = js.bodies[g.members[k]];
+      const BodyState& s = stateOf(states, body.body);
+      const Mat3 rot = s.orientation.toRotationMatrix();
+      Mat6& a = g.block[k];
+      a.setZero();
+      a.topLeftCorner<3, 3>().diagonal().setConstant(body.mass);
+      a.bottomRightCorner<3, 3>() = rot * body.inertia * rot.transpose();
+      g.rhs.segment<3>(6 * k) = body.mass * gravity;
+      g.rhs.segment<3>(6 * k + 3).setZero();
+    }
+    for (const std::uint32_t l : g.loads) {
+      const World::Joints::Load& load = js.loads[l];
+      Mat6& a = g.block[load.member];
+      a += implicitPart(load.load, dt);
+      g.rhs.segment<3>(6 * load.member) += load.load.force;
+      g.rhs.segment<3>(6 * load.member + 3) +=
+          load.load.arm.cross(load.load.force) + load.load.torque;
+    }
+    // The joints' rows at the current poses, and the velocity error they must end at zero.
+    g.g.setZero();
+    Eigen::Index row = 0;
+    for (std::size_t q = 0; q < g.joints.size(); ++q) {
+      const AeroJoint& joint = js.joints[g.joints[q]];
+      const BodyState& sa = stateOf(states, joint.a);
+      const std::uint32_t ma = g.jointA[q], mb = g.jointB[q];
+      const Vec3 point = joint.type == AeroJoint::Type::Fixed
+                             ? sa.com
+                             : Vec3(sa.position + sa.orientation * joint.anchor);
+      const auto linear = [&](std::uint32_t member, const BodyState& st, double sign) {
+        g.g.block<3, 3>(row, 6 * member) = sign * Mat3::Identity();
+        g.g.block<3, 3>(row, 6 * member + 3) = -sign * skew(point - st.com);
+      };
+      linear(ma, sa, 1.0);
+      if (mb != World::Joints::kNone) linear(mb, stateOf(states, joint.b), -1.0);
+      row += 3;
+      if (joint.type == AeroJoint::Type::Ball) continue;
+      Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 3, 3> turn;
+      if (joint.type == AeroJoint::Type::Fixed) {
+        turn = Mat3::Identity();
+      } else {
+        const Vec3 axis = sa.orientation * joint.axis;
+        const Vec3 t1 = axis.unitOrthogonal();
+        turn.resize(2, 3);
+        turn.row(0) = t1.transpose();
+        turn.row(1) = axis.cross(t1).transpose();
+      }
+      g.g.block(row, 6 * ma + 3, turn.rows(), 3) = turn;
+      if (mb != World::Joints::kNone) g.g.block(row, 6 * mb + 3, turn.rows(), 3) = -turn;
+      row += turn.rows();
+    }
+    // r = -C u / dt - C A^-1 b; Y = A^-1 C^T.
+    g.r.setZero();
+    for (std::size_t k = 0; k < n; ++k) {
+      const BodyState& s = stateOf(states, js.bodies[g.members[k]].body);
+      Eigen::Matrix<double, 6, 1> u;
+      u << s.linearVelocity, s.angularVelocity;
+      const Eigen::PartialPivLU<Mat6> lu(g.block[k]);
+      g.z.segment<6>(6 * k) = lu.solve(g.rhs.segment<6>(6 * k));
+      g.r.noalias() -= g.g.middleCols<6>(6 * k) * (u / dt + g.z.segment<6>(6 * k));
+      g.y.middleRows<6>(6 * k).noalias() = lu.solve(g.g.middleCols<6>(6 * k).transpose());
+    }
+    g.schur.noalias() = g.g.lazyProduct(g.y);  // coefficient-based: no blocking workspace
+    // Redundant rows (two ball joints on one pair, a closed loop) make the complement singular;
+    // a relative 1e-9 on its diagonal picks one of the equivalent multiplier sets.
+    g.schur.diagonal() *= 1.0 + 1e-9;
+    g.lu.compute(g.schur);
+    g.lambda = g.lu.solve(g.r);
+    g.z.noalias() += g.y * g.lambda;
+    for (const std::uint32_t l : g.loads) {
+      const World::Joints::Load& load = js.loads[l];
+      Eigen::Matrix<double, 6, 1> gen;
+      gen << load.load.force, load.load.arm.cross(load.load.force) + load.load.torque;
+      gen.noalias() -= implicitPart(load.load, dt) * g.z.segment<6>(6 * load.member);
+      const Vec3 force = gen.head<3>();
+      forces[load.output] = {load.body, force, load.point, Vec3(gen.tail<3>() - load.load.arm.cross(force))};
+    }
+  }
+
+  // The part of a load's step matrix beyond the body's mass: M_a + dt T^T J T - dt^2 S
+  // (stabilisedLoad), T = [Id, -[r]x].
+  static Mat6 implicitPart(const StiffLoad& load, double dt) {
+    Eigen::Matrix<double, 3, 6> t;
+    t.leftCols<3>().setIdentity();
+    t.rightCols<3>() = -skew(load.arm);
+    Mat6 a = load.addedMass + dt * (t.transpose() * load.jacobian * t);
+    a.bottomRightCorner<3, 3>() -= (dt * dt) * load.stiffness;
+    return a;
   }
 };
 
@@ -419,6 +580,7 @@ void AeroWorld::setBody(AeroBodyId id, BodyId body) {
     case Kind::Cylinder: cylinders_[slot.index].body = body; break;
     case Kind::Plate: plates_[slot.index].body = body; break;
   }
+  jointsChanged();
 }
 
 std::uint32_t AeroWorld::acquirePrepared(const SphereDragParams& params) {
@@ -503,6 +665,7 @@ AeroBodyId AeroWorld::add(BodyId body, const AeroBodyDesc& in) {
   slot.live = true;
   slot.desc = std::move(desc);
   ++live_;
+  jointsChanged();
   scratch_.reserve(live_);
   return AeroBodyId{slotIndex, slot.generation};
 }
@@ -538,6 +701,153 @@ void AeroWorld::remove(AeroBodyId id) {
   // A generation that would wrap to 0 (null) retires the slot instead of reusing it.
   if (++slot.generation != 0) freeSlots_.push_back(id.index);
   --live_;
+  jointsChanged();
+}
+
+void AeroWorld::jointsChanged() {
+  if (joints_.p) joints_.p->dirty = true;
+}
+
+std::size_t AeroWorld::jointCount() const { return joints_.p ? joints_.p->joints.size() : 0; }
+
+void AeroWorld::setJointGroups(bool on) { settings_.jointGroups = on; }
+
+void AeroWorld::setJoints(std::span<const AeroJoint> joints,
+                          std::span<const AeroJointBody> bodies) {
+  if (joints.empty()) {
+    joints_.p.reset();
+    return;
+  }
+  auto next = std::make_unique<Joints>();
+  next->bodies.assign(bodies.begin(), bodies.end());
+  std::vector<std::uint32_t> sorted(bodies.size());
+  for (std::uint32_t i = 0; i < sorted.size(); ++i) sorted[i] = i;
+  std::sort(sorted.begin(), sorted.end(), [&](std::uint32_t x, std::uint32_t y) {
+    return bodies[x].body.index < bodies[y].body.index;
+  });
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    const AeroJointBody& b = bodies[sorted[i]];
+    if (!b.body.valid()) fail("joint body needs a valid state index");
+    if (i > 0 && bodies[sorted[i - 1]].body.index == b.body.index)
+      fail("joint body " + std::to_string(b.body.index) + " is listed twice");
+    validate::requireMassProperties(b.mass, b.inertia);
+  }
+  const auto listed = [&](BodyId body) {
+    const auto it = std::lower_bound(sorted.begin(), sorted.end(), body.index,
+                                     [&](std::uint32_t x, std::uint32_t index) {
+                                       return bodies[x].body.index < index;
+                                     });
+    if (it == sorted.end() || bodies[*it].body.index != body.index)
+      fail("joint body " + std::to_string(body.index) + " has no mass properties");
+  };
+  for (const AeroJoint& in : joints) {
+    AeroJoint j = in;
+    if (!j.a.valid()) fail("a joint needs a valid first body");
+    if (j.a.index == j.b.index) fail("a joint needs two different bodies");
+    listed(j.a);
+    if (j.b.valid()) listed(j.b);
+    requireFinite(j.anchor, "joint anchor");
+    if (j.type == AeroJoint::Type::Hinge) j.axis = unit(j.axis, "hinge axis");
+    next->joints.push_back(j);
+  }
+  joints_.p = std::move(next);
+}
+
+// The groups: bodies connected by joints (union-find over the joint bodies), each with its
+// joints, its primitives' load slots and its scratch; the primitives' load indices.
+void AeroWorld::rebuildJointGroups() const {
+  Joints& js = *joints_.p;
+  js.dirty = false;
+  const std::size_t nb = js.bodies.size();
+  std::vector<std::uint32_t> parent(nb);
+  for (std::uint32_t i = 0; i < nb; ++i) parent[i] = i;
+  const auto root = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  // State index -> position in js.bodies.
+  std::vector<std::uint32_t> memberOf;
+  for (std::uint32_t i = 0; i < nb; ++i) {
+    const std::uint32_t index = js.bodies[i].body.index;
+    if (index >= memberOf.size()) memberOf.resize(index + 1, Joints::kNone);
+    memberOf[index] = i;
+  }
+  for (const AeroJoint& j : js.joints)
+    if (j.b.valid()) parent[root(memberOf[j.a.index])] = root(memberOf[j.b.index]);
+  // Groups in order of their first body; only bodies some joint names.
+  std::vector<std::uint32_t> groupOf(nb, Joints::kNone), groupOfBody(nb, Joints::kNone);
+  js.groups.clear();
+  std::vector<char> jointed(nb, 0);
+  for (const AeroJoint& j : js.joints) {
+    jointed[memberOf[j.a.index]] = 1;
+    if (j.b.valid()) jointed[memberOf[j.b.index]] = 1;
+  }
+  std::vector<std::uint32_t> position(nb, 0);  // a body's position in its group
+  for (std::uint32_t i = 0; i < nb; ++i) {
+    if (!jointed[i]) continue;
+    const std::uint32_t r = root(i);
+    if (groupOf[r] == Joints::kNone) {
+      groupOf[r] = static_cast<std::uint32_t>(js.groups.size());
+      js.groups.emplace_back();
+    }
+    Joints::Group& g = js.groups[groupOf[r]];
+    groupOfBody[i] = groupOf[r];
+    position[i] = static_cast<std::uint32_t>(g.members.size());
+    g.members.push_back(i);
+  }
+  for (std::uint32_t q = 0; q < js.joints.size(); ++q) {
+    const AeroJoint& j = js.joints[q];
+    const std::uint32_t a = memberOf[j.a.index];
+    Joints::Group& g = js.groups[groupOfBody[a]];
+    g.joints.push_back(q);
+    g.jointA.push_back(position[a]);
+    g.jointB.push_back(j.b.valid() ? position[memberOf[j.b.index]] : Joints::kNone);
+    g.rows += j.type == AeroJoint::Type::Ball ? 3 : j.type == AeroJoint::Type::Hinge ? 5 : 6;
+  }
+  // Too large a group keeps the per-body stabiliser: its bodies are not grouped.
+  std::vector<std::uint32_t> kept(js.groups.size(), Joints::kNone);
+  std::vector<Joints::Group> groups;
+  for (std::uint32_t k = 0; k < js.groups.size(); ++k) {
+    if (js.groups[k].members.size() > kMaxJointGroup) continue;
+    kept[k] = static_cast<std::uint32_t>(groups.size());
+    groups.push_back(std::move(js.groups[k]));
+  }
+  js.groups = std::move(groups);
+  js.loads.clear();
+  const auto bind = [&](const auto& bindings, std::vector<std::uint32_t>& index,
+                        std::size_t offset) {
+    index.assign(bindings.size(), Joints::kNone);
+    for (std::size_t i = 0; i < bindings.size(); ++i) {
+      const std::uint32_t state = bindings[i].body.index;
+      if (state >= memberOf.size() || memberOf[state] == Joints::kNone) continue;
+      const std::uint32_t member = memberOf[state];
+      if (groupOfBody[member] == Joints::kNone || kept[groupOfBody[member]] == Joints::kNone)
+        continue;
+      Joints::Group& g = js.groups[kept[groupOfBody[member]]];
+      index[i] = static_cast<std::uint32_t>(js.loads.size());
+      g.loads.push_back(index[i]);
+      Joints::Load load;
+      load.output = static_cast<std::uint32_t>(offset + i);
+      load.member = position[member];
+      load.body = bindings[i].body;
+      js.loads.push_back(load);
+    }
+  };
+  bind(spheres_, js.sphereLoad, 0);
+  bind(cylinders_, js.cylinderLoad, spheres_.size());
+  bind(plates_, js.plateLoad, spheres_.size() + cylinders_.size());
+  for (Joints::Group& g : js.groups) {
+    const Eigen::Index cols = static_cast<Eigen::Index>(6 * g.members.size());
+    g.g.setZero(g.rows, cols);
+    g.y.setZero(cols, g.rows);
+    g.schur.setZero(g.rows, g.rows);
+    g.rhs.setZero(cols);
+    g.z.setZero(cols);
+    g.lambda.setZero(g.rows);
+    g.r.setZero(g.rows);
+    g.block.assign(g.members.size(), Mat6::Zero());
+    g.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(g.rows);
+  }
 }
 
 void AeroWorld::setWind(const Wind& wind) {
@@ -633,13 +943,24 @@ void AeroWorld::computeForces(std::span<const BodyState> states, double t, doubl
   forces.resize(live_);
   AeroSample* sampleOut = out.data();
   AppliedForce* forceOut = forces.data();
+  Joints* joints = nullptr;
+  if (joints_.p && settings_.stabilise && settings_.jointGroups) {
+    if (joints_.p->dirty) rebuildJointGroups();
+    if (!joints_.p->groups.empty()) joints = joints_.p.get();
+  }
+  // After the primitives: each joint group's constrained step, from the loads its primitives
+  // recorded, overwriting their outputs.
+  const auto groupPass = [&] {
+    if (!joints) return;
+    for (Joints::Group& g : joints->groups) AeroPass::group(*this, *joints, g, states, dt, forceOut);
+  };
   const std::size_t sphereUnits = units(spheres_.size(), kSphereUnit);
   const std::size_t cylinderUnits = units(cylinders_.size(), kCylinderUnit);
   const std::size_t total = sphereUnits + cylinderUnits + units(plates_.size(), kPlateUnit);
   // Unit u: its bodies, each written to its own position of the outputs (spheres, then
   // cylinders, then plates), from nothing but its own binding and state.
   const auto run = [&](std::size_t u, const Wind& wind) {
-    const AeroPass::Ctx c{*this, wind};
+    const AeroPass::Ctx c{*this, wind, joints};
     if (u < sphereUnits) {
       const std::size_t end = std::min(spheres_.size(), (u + 1) * kSphereUnit);
       for (std::size_t first = u * kSphereUnit; first < end; first += AeroPass::kBlock) {
@@ -669,6 +990,7 @@ void AeroWorld::computeForces(std::span<const BodyState> states, double t, doubl
   };
   if (!workers_.p || total <= 1) {
     for (std::size_t u = 0; u < total; ++u) run(u, wind_);
+    groupPass();
     return;
   }
   // A unit that throws (a state index outside `states`) is remembered, not propagated from the
@@ -695,6 +1017,7 @@ void AeroWorld::computeForces(std::span<const BodyState> states, double t, doubl
         tbb::simple_partitioner());
   });
   if (firstFailed.load() < total) run(firstFailed.load(), wind_);
+  groupPass();
 }
 
 AppliedForce AeroWorld::computeForce(AeroBodyId id, const BodyState& state, double t, double dt,

@@ -40,7 +40,11 @@ Simulation::Simulation(Scene scene, Backend& backend, SimulationOptions options)
       aero_(makeAeroWorld(scene_, options.stabilise, &aeroOf_)) {
   if (backend_.bodyCount() != 0) throw std::invalid_argument("Simulation needs an empty backend");
   aero_.setThreads(options_.threads);
+  aero_.setJointGroups(options_.jointGroups);
   buildScene(scene_, backend_);
+  for (std::size_t j = 0; j < scene_.joints.size(); ++j)
+    noteJoint(backend_.jointId(static_cast<std::uint32_t>(j)), scene_.joints[j]);
+  updateAeroJoints();
   // The scene's wind as the aerodynamic world prepared it (turbulence generator included), so a
   // copy taken from scene() samples the same field the forces used.
   scene_.world.wind = aero_.wind();
@@ -99,6 +103,55 @@ Simulation::DivergenceBound Simulation::divergenceBound(BodyId body, double t) c
   return {v * speedWeight_[i], v * spinWeight_[i]};
 }
 
+// The joint as the stabiliser sees it: anchor and axis carried into the first dynamic body's
+// reference frame at its current pose; a static body counts as the world.
+void Simulation::noteJoint(JointId id, const JointSpec& joint) {
+  if (id.index >= aeroJoints_.size()) aeroJoints_.resize(id.index + 1);
+  const auto dynamic = [&](std::optional<std::size_t> i) {
+    return i && !scene_.bodies[*i].isStatic ? BodyId{static_cast<std::uint32_t>(*i)} : BodyId{};
+  };
+  BodyId a = dynamic(joint.body1), b = dynamic(joint.body2);
+  if (!a.valid()) std::swap(a, b);
+  if (!a.valid()) {
+    aeroJoints_[id.index].reset();
+    return;
+  }
+  a = backend_.bodyId(a.index);
+  if (b.valid()) b = backend_.bodyId(b.index);
+  const BodyState s = backend_.state(a);
+  AeroJoint out;
+  out.type = joint.type == JointType::BallAndSocket ? AeroJoint::Type::Ball
+             : joint.type == JointType::Hinge       ? AeroJoint::Type::Hinge
+                                                    : AeroJoint::Type::Fixed;
+  out.a = BodyId{a.index};
+  out.b = b.valid() ? BodyId{b.index} : BodyId{};
+  out.anchor = s.orientation.conjugate() * (joint.anchor - s.position);
+  out.axis = s.orientation.conjugate() * joint.axis;
+  aeroJoints_[id.index] = out;
+}
+
+// Hands the live joints and their bodies' mass properties to the aerodynamic world.
+void Simulation::updateAeroJoints() {
+  std::vector<AeroJoint> joints;
+  std::vector<AeroJointBody> bodies;
+  std::vector<char> listed(scene_.bodies.size(), 0);
+  const auto add = [&](BodyId body) {
+    if (!body.valid() || listed[body.index]) return;
+    listed[body.index] = 1;
+    const BodySpec& spec = scene_.bodies[body.index];
+    bodies.push_back({body, spec.mass, spec.inertia});
+  };
+  for (std::uint32_t slot = 0; slot < aeroJoints_.size(); ++slot) {
+    if (!aeroJoints_[slot] || slot >= backend_.jointCount() ||
+        !backend_.jointId(slot).valid())
+      continue;
+    joints.push_back(*aeroJoints_[slot]);
+    add(joints.back().a);
+    add(joints.back().b);
+  }
+  aero_.setJoints(joints, bodies);
+}
+
 // Every buffer step() uses at its size for the current bodies, so step() never allocates.
 void Simulation::resizeBuffers() {
   samples_.reserve(aero_.size());
@@ -139,6 +192,7 @@ void Simulation::removeBody(BodyId body) {
   aeroOf_[body.index] = AeroBodyId{};
   states_[body.index] = BodyState{};
   guardStale_ = true;
+  updateAeroJoints();  // the body's joints went with it
 }
 
 JointId Simulation::addJoint(const JointSpec& joint) {
@@ -156,12 +210,16 @@ JointId Simulation::addJoint(const JointSpec& joint) {
   const BodyId b = joint.body2 ? live(*joint.body2) : BodyId{};
   const JointId id = createJoint(backend_, joint, a, b);
   scene_.joints.push_back(joint);
+  noteJoint(id, joint);
+  updateAeroJoints();
   return id;
 }
 
 void Simulation::removeJoint(JointId joint) {
   requireRunning("removeJoint");
   backend_.removeJoint(joint);
+  aeroJoints_[joint.index].reset();
+  updateAeroJoints();
 }
 
 void Simulation::setBodyState(BodyId body, const BodyState& state) {

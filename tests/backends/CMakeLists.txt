@@ -37,3 +37,6 @@ gale_add_test(parallel_trajectory_test SOURCES parallel_trajectory_test.cpp
 # Thin cards on the ground and small fast bodies against thin walls, on every backend.
 gale_add_test(thin_body_test SOURCES thin_body_test.cpp
               LIBS gale_test_support gale::backends gale::core)
+
+# Jointed plate scenes at 60 Hz against their converged runs on every compiled backend.
+gale_add_test(game_step_test SOURCES game_step_test.cpp LIBS gale::backends gale::loaders gale::core)

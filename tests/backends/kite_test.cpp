@@ -26,13 +26,17 @@ constexpr double kDuration = 30.0;        // s of simulated flight
 constexpr double kSettle = 5.0;           // s: the launch transient is over well before this
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-// Bands, checked from kSettle to kDuration; measured on both engines: elevation 37..47 deg,
-// |azimuth| under 11 deg, height above 6.7 m, |omega| under 0.3 rad/s. Each with its reason:
+// Bands, checked from kSettle to kDuration. They hold the converged flight (dt = 0.25 ms, `gale
+// run scenes/kite.scene --dt 0.00025`, the same on both engines): elevation 40.6..59.7 deg,
+// |azimuth| up to 33.8 deg in the gust and turbulence, height above 7.17 m, |omega| up to
+// 2.49 rad/s; at 1/60 s ODE gives 44.2..59.0, 26.9, 7.65 and 2.03, Bullet 46.2..58.8, 22.8, 7.90
+// and 1.82 (docs/validation.md, "Game steps against converged runs"). Each with its reason:
 constexpr double kMinElevation = 30.0;  // deg: lower means it is sinking toward the window's edge
-constexpr double kMaxElevation = 60.0;  // deg: higher means it lost its trim and is looping over
-constexpr double kMaxAzimuth = 25.0;    // deg: the gust turns the wind 8 deg; more is a side dive
+constexpr double kMaxElevation = 65.0;  // deg: higher means it lost its trim and is looping over
+constexpr double kMaxAzimuth = 40.0;    // deg: the converged kite swings to 34; more is a side dive
 constexpr double kMinHeight = 5.5;      // m: 10 m of line at 30 deg above the 0.5 m anchor
-constexpr double kMaxSpin = 2.0;        // rad/s: a steady kite only rocks; a loop or tumble is more
+constexpr double kMaxSpin = 3.5;        // rad/s: the converged kite rocks at up to 2.5; a loop or
+                                        // tumble is more
 constexpr double kMinLineFraction = 0.97;  // of the launch distance: the line stays taut
 
 struct KiteBodies {

@@ -1,5 +1,5 @@
 gale_add_test(core_test
-  SOURCES aero_test.cpp atomic_file_test.cpp numerical_fault_test.cpp shape_test.cpp stabilise_test.cpp free_rotation_test.cpp simulation_test.cpp trajectory_test.cpp wind_test.cpp
+  SOURCES aero_test.cpp atomic_file_test.cpp numerical_fault_test.cpp shape_test.cpp stabilise_test.cpp joint_groups_test.cpp free_rotation_test.cpp simulation_test.cpp trajectory_test.cpp wind_test.cpp
           wind_field_test.cpp wind_tunnel_test.cpp number_text_test.cpp plate_polar_test.cpp bluff_laws_test.cpp balls_test.cpp
   LIBS gale_test_support gale::core)
 gale_add_test(core_fast_path_test

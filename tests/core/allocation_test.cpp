@@ -3,6 +3,7 @@
 // tests/support/allocation_counter.cpp (this file is its own test program so the replacement
 // affects nothing else).
 
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -92,6 +93,25 @@ TEST(NoAllocationPerStep, ThreeThreadsTurbulentShearedGustyWind) {
   SimulationOptions options;
   options.threads = 3;
   EXPECT_EQ(allocationsOverSteps(std::move(scene), options), 0);
+}
+
+// Jointed groups (docs/aerodynamics.md, "Jointed bodies"): their scratch is sized when the
+// groups are built, at the first step after the joints or the bodies change.
+TEST(NoAllocationPerStep, JointGroups) {
+  Scene scene = everyPrimitive();
+  const auto ball = [&](std::size_t a, std::optional<std::size_t> b) {
+    JointSpec j;
+    j.body1 = a;
+    j.body2 = b;
+    j.anchor = scene.bodies[a].position + Vec3(0.5, 0.0, 0.0);
+    scene.joints.push_back(j);
+  };
+  ball(0, 1);
+  ball(1, 2);
+  ball(3, 4);
+  ball(5, std::nullopt);
+  ball(5, 6);
+  EXPECT_EQ(allocationsOverSteps(std::move(scene), {}), 0);
 }
 
 TEST(NoAllocationPerStep, CountingWorks) {

@@ -85,6 +85,28 @@ struct AeroSample {
   Vec3 relativeWind = Vec3::Zero();
 };
 
+/// A joint between two bodies' states, as the stabiliser accounts for it (AeroWorld::setJoints).
+/// Only its velocity constraint matters here (the engine holds the joint): a ball joint makes
+/// the two bodies' velocities at the anchor equal, a hinge also their spins across its axis, a
+/// fixed joint both the velocities and the spins.
+struct AeroJoint {
+  enum class Type : std::uint8_t { Ball, Hinge, Fixed };
+  Type type = Type::Ball;
+  BodyId a;  ///< State index of the first body: a dynamic body.
+  BodyId b;  ///< State index of the second (dynamic), or null: the world or a static body.
+  /// The shared point in a's reference frame (m); ball and hinge joints (unused by fixed ones).
+  Vec3 anchor = Vec3::Zero();
+  /// The hinge axis in a's reference frame (any non-zero length); hinges only.
+  Vec3 axis = Vec3::UnitZ();
+};
+
+/// Mass properties of a dynamic body that AeroWorld::setJoints' joints name.
+struct AeroJointBody {
+  BodyId body;                      ///< State index.
+  double mass = 1.0;                ///< kg (finite, > 0).
+  Mat3 inertia = Mat3::Identity();  ///< About the COM, reference-frame axes (kg m^2, SPD).
+};
+
 /// When the stabiliser counts the potential-flow added mass of flat plates (docs/aerodynamics.md,
 /// "Flat plate: added mass").
 enum class AddedMass : std::uint8_t {
@@ -115,6 +137,9 @@ struct AeroWorldSettings {
   /// sets it). The forces are bitwise the same for any count: each body is computed on its own
   /// into its own slot.
   unsigned threads = 1;
+  /// Step each group of jointed bodies (AeroWorld::setJoints) as one constrained system in the
+  /// stabiliser (docs/aerodynamics.md, "Stability: jointed bodies"). Off: each body as if free.
+  bool jointGroups = true;
 };
 
 /// The aerodynamic bodies of one world, its fluid and its wind.
@@ -179,6 +204,22 @@ class AeroWorld {
   /// The threads computeForces uses (>= 1): the setting resolved against the cores when it was
   /// set.
   unsigned threads() const;
+  /// Declares the joints between the bodies' states (docs/aerodynamics.md, "Stability: jointed
+  /// bodies"), replacing the previous set (empty spans: none). With them the stabiliser steps
+  /// each group of jointed dynamic bodies as one constrained system: a welded or hinged part
+  /// then keeps its steady aerodynamic load at game time steps, where a part treated as free
+  /// under gravity loses much of it. `bodies` gives the mass properties of every body a joint
+  /// names, those without a primitive included (a glider's boom). Groups of more than
+  /// kMaxJointGroup bodies keep the per-body treatment. Throws std::invalid_argument for a null
+  /// `a`, `a == b`, a joint body missing from `bodies` or listed twice, bad mass properties or
+  /// a zero hinge axis. computeForces reads the joint bodies' states like the primitives' ones.
+  void setJoints(std::span<const AeroJoint> joints, std::span<const AeroJointBody> bodies);
+  /// Largest group of jointed bodies the stabiliser steps as one system (bodies).
+  static constexpr std::size_t kMaxJointGroup = 32;
+  /// Number of joints set by setJoints.
+  std::size_t jointCount() const;
+  /// Turns the joint groups on or off (AeroWorldSettings::jointGroups).
+  void setJointGroups(bool on);
   /// The settings in use (fluid, gravity in m/s^2, the up direction if set, stabilise).
   const AeroWorldSettings& settings() const { return settings_; }
 
@@ -199,7 +240,8 @@ class AeroWorld {
                      std::vector<AppliedForce>& forces,
                      std::vector<AeroSample>* samples = nullptr) const;
 
-  /// The same for one body, from its own state (its state index is ignored).
+  /// The same for one body, from its own state (its state index is ignored), always treated as
+  /// a free body by the stabiliser (setJoints' groups are not consulted).
   AppliedForce computeForce(AeroBodyId id, const BodyState& state, double t, double dt,
                             AeroSample* sample = nullptr) const;
 
@@ -256,15 +298,20 @@ class AeroWorld {
   };
   struct PreparedEntry;  // aero_world.cpp
   struct Workers;        // aero_world.cpp: the thread arena and the workers' wind copies
-  // Owns the Workers; a copy makes a new arena of the same size (arenas are not copyable).
-  struct WorkersHandle {
-    std::unique_ptr<Workers> p;
-    WorkersHandle();
-    WorkersHandle(const WorkersHandle& other);
-    WorkersHandle(WorkersHandle&&) noexcept;
-    WorkersHandle& operator=(const WorkersHandle& other);
-    WorkersHandle& operator=(WorkersHandle&&) noexcept;
-    ~WorkersHandle();
+  struct Joints;         // aero_world.cpp: the joint groups and their stabiliser scratch
+  // Owns a T; a copy copies the T (the Workers' arena is rebuilt, being not copyable).
+  template <class T>
+  struct Owned {
+    std::unique_ptr<T> p;
+    Owned() = default;
+    Owned(const Owned& other) : p(other.p ? std::make_unique<T>(*other.p) : nullptr) {}
+    Owned(Owned&&) noexcept = default;
+    Owned& operator=(const Owned& other) {
+      if (this != &other) p = other.p ? std::make_unique<T>(*other.p) : nullptr;
+      return *this;
+    }
+    Owned& operator=(Owned&&) noexcept = default;
+    ~Owned() = default;
   };
 
   Slot& checked(AeroBodyId id);
@@ -273,6 +320,8 @@ class AeroWorld {
   void releasePrepared(std::uint32_t index);
   void updateUp();
   void updateWorkers();
+  void jointsChanged();
+  void rebuildJointGroups() const;  // changes only *joints_.p
 
   AeroWorldSettings settings_;
   Vec3 up_ = Vec3::UnitZ();
@@ -290,7 +339,8 @@ class AeroWorld {
   std::vector<PreparedEntry> prepared_;
   std::vector<std::uint32_t> freePrepared_;
   mutable std::vector<AeroSample> scratch_;  ///< Samples when the caller wants none.
-  WorkersHandle workers_;                    ///< Empty while threads() is 1.
+  Owned<Workers> workers_;                   ///< Empty while threads() is 1.
+  Owned<Joints> joints_;                     ///< Empty while no joint is set.
 };
 
 }  // namespace gale

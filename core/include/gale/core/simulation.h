@@ -30,6 +30,9 @@ struct SimulationOptions {
   /// Threads of the aerodynamic pass (AeroWorldSettings::threads): 1 (the default) the calling
   /// thread alone, 0 every core, n > 1 at most n. Trajectories are bitwise the same for any count.
   unsigned threads = 1;
+  /// Step each group of jointed bodies as one constrained system in the stabiliser
+  /// (AeroWorldSettings::jointGroups; docs/aerodynamics.md, "Jointed bodies").
+  bool jointGroups = true;
 };
 
 /// Wall time spent in the parts of Simulation::step, accumulated while
@@ -127,6 +130,8 @@ class Simulation {
   Backend& backend_;
   SimulationOptions options_;
   std::vector<AeroBodyId> aeroOf_;  ///< Aerodynamic handle per body slot (null: none).
+  /// The stabiliser's view of each joint slot (AeroWorld::setJoints); empty: none there.
+  std::vector<std::optional<AeroJoint>> aeroJoints_;
   AeroWorld aero_;
   std::vector<AeroSample> samples_;
   std::vector<BodyState> states_;
@@ -152,6 +157,8 @@ class Simulation {
   [[noreturn]] void stop(NumericalFault fault);
   void requireRunning(const char* what) const;
   void resizeBuffers();
+  void noteJoint(JointId id, const JointSpec& joint);
+  void updateAeroJoints();
   void rebaseGuard() const;
 };
 

@@ -1,0 +1,126 @@
+// Jointed plate scenes at the game step (1/60 s) against the same scene converged (dt = 0.25 ms),
+// on every compiled backend (docs/validation.md, "Game steps against converged runs";
+// docs/aerodynamics.md, "Jointed bodies"). The stabiliser steps each jointed group as one
+// constrained system, so the welded glider keeps its steady glide at 1/60 s; stepped part by part
+// as if free, it dived into the ground after 1.2 s.
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gale/backends/registry.h"
+#include "gale/core/simulation.h"
+#include "gale/loaders/scene_loader.h"
+
+namespace gale {
+namespace {
+
+constexpr double kGameDt = 1.0 / 60.0;
+constexpr double kConvergedDt = 0.25e-3;
+
+Scene shipped(const std::string& name) {
+  return loadSceneFile(std::string(GALE_SOURCE_DIR) + "/scenes/" + name).scene;
+}
+
+// The glider's mean speed (m/s) and glide ratio (horizontal over sink speed, both averaged) of
+// its wing over 0.5-2.9 s.
+struct Glide {
+  double speed = 0.0, ratio = 0.0, lowest = 1e9;
+};
+
+Glide glide(const std::string& backend, double dt, bool groups) {
+  const Scene scene = shipped("glider.scene");
+  const std::size_t wing = *scene.findBody("Wing");
+  auto engine = createBackend(backend);
+  SimulationOptions options;
+  options.jointGroups = groups;
+  Simulation sim(scene, *engine, options);
+  Glide g;
+  double speed = 0.0, vx = 0.0, vz = 0.0;
+  int n = 0;
+  const long steps = std::lround(2.9 / dt);
+  for (long i = 1; i <= steps; ++i) {
+    sim.step(dt);
+    const BodyState& s = sim.states()[wing];
+    g.lowest = std::min(g.lowest, s.com.z());
+    if (sim.time() < 0.5) continue;
+    speed += s.linearVelocity.norm();
+    vx += s.linearVelocity.x();
+    vz += s.linearVelocity.z();
+    ++n;
+  }
+  g.speed = speed / n;
+  g.ratio = vx / -vz;
+  return g;
+}
+
+class GameStep : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GameStep, TheWeldedGliderGlidesAsConvergedAtSixtyHertz) {
+  const Glide converged = glide(GetParam(), kConvergedDt, true);
+  const Glide game = glide(GetParam(), kGameDt, true);
+  // The trimmed launch (7.0 m/s, glide ratio 4.6; case glider_trim) is held in both runs.
+  EXPECT_NEAR(converged.speed, 7.0, 0.15);
+  EXPECT_NEAR(converged.ratio, 4.6, 0.15);
+  // Issue bar: 5 %; measured 0.1 % (docs/validation.md).
+  EXPECT_NEAR(game.speed, converged.speed, 0.01 * converged.speed);
+  EXPECT_NEAR(game.ratio, converged.ratio, 0.01 * converged.ratio);
+  // It glides down from 5 m (to 0.75 m at 2.9 s converged) and does not dive.
+  EXPECT_NEAR(game.lowest, converged.lowest, 0.05);
+  // Without the groups the same step loses the wing's lift: the glider dives and lands.
+  const Glide free = glide(GetParam(), kGameDt, false);
+  EXPECT_LT(free.lowest, 0.3);
+}
+
+// The vane's swing periods (s), from its yaw angle's zero crossings (linear between steps):
+// twice the time between successive crossings, the first three half periods.
+std::vector<double> vanePeriods(const std::string& backend, double dt) {
+  const Scene scene = shipped("vane.scene");
+  auto engine = createBackend(backend);
+  Simulation sim(scene, *engine);
+  std::vector<double> crossings;
+  double before = 0.0, tBefore = 0.0;
+  bool first = true;
+  while (sim.time() < 0.8 && crossings.size() < 4) {
+    sim.step(dt);
+    const Vec3 c = sim.states()[0].com;
+    const double yaw = std::atan2(c.y(), c.x());
+    if (!first && ((before > 0.0) != (yaw > 0.0)))
+      crossings.push_back(tBefore + (sim.time() - tBefore) * before / (before - yaw));
+    first = false;
+    before = yaw;
+    tBefore = sim.time();
+  }
+  std::vector<double> periods;
+  for (std::size_t i = 1; i < crossings.size(); ++i)
+    periods.push_back(2.0 * (crossings[i] - crossings[i - 1]));
+  return periods;
+}
+
+TEST_P(GameStep, TheHingedVaneSwingsNearItsConvergedPeriod) {
+  const std::vector<double> converged = vanePeriods(GetParam(), kConvergedDt);
+  const std::vector<double> game = vanePeriods(GetParam(), kGameDt);
+  ASSERT_EQ(converged.size(), 3u);
+  ASSERT_EQ(game.size(), 3u);
+  double meanConverged = 0.0, meanGame = 0.0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    // Converged: 117-121 ms, a strongly damped swing.
+    EXPECT_NEAR(converged[i], 0.12, 0.006) << i;
+    EXPECT_GT(game[i], converged[i]) << i;
+    meanConverged += converged[i] / 3.0;
+    meanGame += game[i] / 3.0;
+  }
+  // The one-step scheme's phase error at 7 steps per period leaves the game step's mean period
+  // 12.5 % long (docs/aerodynamics.md, "Jointed bodies"); the issue's bar of 5 % is not met.
+  // Before the joint groups it was 16.7 % long on both engines.
+  EXPECT_LT(meanGame, 1.14 * meanConverged);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, GameStep, ::testing::ValuesIn(availableBackends()),
+                         [](const auto& param) { return param.param; });
+
+}  // namespace
+}  // namespace gale
