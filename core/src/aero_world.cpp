@@ -42,7 +42,7 @@ struct AeroWorld::Workers {
 };
 
 // The joint groups (setJoints) and the stabiliser's scratch for them (docs/aerodynamics.md,
-// "Stability: jointed bodies"). Built when the joints or the bodies change, used by
+// "Jointed bodies"). Built when the joints or the bodies change, used by
 // computeForces without allocating.
 struct AeroWorld::Joints {
   static constexpr std::uint32_t kNone = 0xffffffffu;
@@ -55,6 +55,7 @@ struct AeroWorld::Joints {
     std::uint32_t member = 0;  // the body's position in its group
     BodyId body;
     Vec3 point = Vec3::Zero();
+    Mat6 step = Mat6::Zero();  // loadStepMatrix of the current step, set by the group pass
   };
   struct Group {
     std::vector<std::uint32_t> members;  // indices into `bodies`
@@ -426,7 +427,7 @@ struct AeroPass {
   }
 
   // The linearly implicit step of one group of jointed bodies (docs/aerodynamics.md,
-  // "Stability: jointed bodies"): with x = du / dt the stacked changes of the members'
+  // "Jointed bodies"): with x = du / dt the stacked changes of the members'
   // (v, omega) over the step, A the block-diagonal step matrix of stabilisedLoad summed over
   // each member's primitives, b their loads plus gravity and C the joints' velocity rows,
   //
@@ -450,9 +451,10 @@ struct AeroPass {
       g.rhs.segment<3>(6 * k + 3).setZero();
     }
     for (const std::uint32_t l : g.loads) {
-      const World::Joints::Load& load = js.loads[l];
+      World::Joints::Load& load = js.loads[l];
+      load.step = loadStepMatrix(load.load, dt);
       Mat6& a = g.block[load.member];
-      a += implicitPart(load.load, dt);
+      a += load.step;
       g.rhs.segment<3>(6 * load.member) += load.load.force;
       g.rhs.segment<3>(6 * load.member + 3) +=
           load.load.arm.cross(load.load.force) + load.load.torque;
@@ -511,21 +513,11 @@ struct AeroPass {
       const World::Joints::Load& load = js.loads[l];
       Eigen::Matrix<double, 6, 1> gen;
       gen << load.load.force, load.load.arm.cross(load.load.force) + load.load.torque;
-      gen.noalias() -= implicitPart(load.load, dt) * g.z.segment<6>(6 * load.member);
+      gen.noalias() -= load.step * g.z.segment<6>(6 * load.member);
       const Vec3 force = gen.head<3>();
-      forces[load.output] = {load.body, force, load.point, Vec3(gen.tail<3>() - load.load.arm.cross(force))};
+      const Vec3 couple = gen.tail<3>() - load.load.arm.cross(force);
+      forces[load.output] = {load.body, force, load.point, couple};
     }
-  }
-
-  // The part of a load's step matrix beyond the body's mass: M_a + dt T^T J T - dt^2 S
-  // (stabilisedLoad), T = [Id, -[r]x].
-  static Mat6 implicitPart(const StiffLoad& load, double dt) {
-    Eigen::Matrix<double, 3, 6> t;
-    t.leftCols<3>().setIdentity();
-    t.rightCols<3>() = -skew(load.arm);
-    Mat6 a = load.addedMass + dt * (t.transpose() * load.jacobian * t);
-    a.bottomRightCorner<3, 3>() -= (dt * dt) * load.stiffness;
-    return a;
   }
 };
 
@@ -952,7 +944,8 @@ void AeroWorld::computeForces(std::span<const BodyState> states, double t, doubl
   // recorded, overwriting their outputs.
   const auto groupPass = [&] {
     if (!joints) return;
-    for (Joints::Group& g : joints->groups) AeroPass::group(*this, *joints, g, states, dt, forceOut);
+    for (Joints::Group& g : joints->groups)
+      AeroPass::group(*this, *joints, g, states, dt, forceOut);
   };
   const std::size_t sphereUnits = units(spheres_.size(), kSphereUnit);
   const std::size_t cylinderUnits = units(cylinders_.size(), kCylinderUnit);

@@ -63,15 +63,21 @@ Mat3 stepStiffness(const Mat3& stiffness, const Mat3& invInertiaWorld) {
   return -(lInv.transpose() * p * lInv);
 }
 
-ForceAndTorque stabilisedLoad(const StiffLoad& load, const RigidMotion& body, double dt,
-                              const Vec3& otherAcceleration) {
+Mat6 loadStepMatrix(const StiffLoad& load, double dt) {
   // T = [Id, -[r]x] maps (v, omega) to the point's velocity; T^T F = (F, r x F).
   Eigen::Matrix<double, 3, 6> t;
   t.leftCols<3>().setIdentity();
   t.rightCols<3>() = -skew(load.arm);
   Mat6 a = load.addedMass + dt * (t.transpose() * load.jacobian * t);
+  a.bottomRightCorner<3, 3>() -= (dt * dt) * load.stiffness;
+  return a;
+}
+
+ForceAndTorque stabilisedLoad(const StiffLoad& load, const RigidMotion& body, double dt,
+                              const Vec3& otherAcceleration) {
+  Mat6 a = loadStepMatrix(load, dt);
   a.topLeftCorner<3, 3>().diagonal().array() += body.mass;
-  a.bottomRightCorner<3, 3>() += body.inertiaWorld - (dt * dt) * load.stiffness;
+  a.bottomRightCorner<3, 3>() += body.inertiaWorld;
   Eigen::Matrix<double, 6, 1> rhs;
   rhs.head<3>() = load.force + body.mass * otherAcceleration;
   rhs.tail<3>() = load.arm.cross(load.force) + load.torque;

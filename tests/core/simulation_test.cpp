@@ -56,6 +56,51 @@ TEST(Simulation, WindIsAddedAndEachCallIsOneStep) {
   EXPECT_LT((backend.forces[0].force - expected.force).norm(), 1e-15);
 }
 
+// The scene's joints reach the stabiliser (AeroWorld::setJoints) and follow addJoint,
+// removeJoint and removeBody; a joint between static bodies only is left out.
+TEST(Simulation, JointsReachTheStabiliserAndFollowTheirChanges) {
+  Scene scene;
+  scene.world.wind.velocity = Vec3(20, 0, 0);
+  scene.bodies.push_back(testing::sphereBody("light", 0.05, 0.002));
+  BodySpec heavy = testing::sphereBody("heavy", 0.05, 0.5, Vec3(0.3, 0, 0));
+  heavy.aero.kind = AeroKind::None;
+  scene.bodies.push_back(heavy);
+  BodySpec post = testing::sphereBody("post", 0.05, 1.0, Vec3(-1, 0, 0));
+  post.isStatic = true;
+  scene.bodies.push_back(post);
+  JointSpec j;
+  j.body1 = 0;
+  j.body2 = 1;
+  j.anchor = Vec3(0.15, 0, 0);
+  scene.joints.push_back(j);
+  const auto lightForce = [&](bool groups) {
+    FakeBackend backend(kRecording);
+    SimulationOptions options;
+    options.jointGroups = groups;
+    Simulation sim(scene, backend, options);
+    EXPECT_EQ(sim.aero().jointCount(), 1u);
+    sim.step(1.0 / 60.0);
+    return backend.forces.at(0).force;
+  };
+  // Held to a 0.5 kg body, the 2 g sphere is handed nearly its whole drag; as if free, less.
+  EXPECT_GT((lightForce(true) - lightForce(false)).norm(), 0.05 * lightForce(true).norm());
+
+  FakeBackend backend;
+  Simulation sim(scene, backend);
+  JointSpec toPost;
+  toPost.body1 = 2;  // static first: the dynamic body becomes the joint's first body
+  toPost.body2 = 1;
+  toPost.anchor = Vec3(-0.5, 0, 0);
+  const JointId added = sim.addJoint(toPost);
+  EXPECT_EQ(sim.aero().jointCount(), 2u);
+  sim.step(1.0 / 60.0);
+  sim.removeJoint(added);
+  EXPECT_EQ(sim.aero().jointCount(), 1u);
+  sim.removeBody(BodyId{1});  // takes the remaining joint with it
+  EXPECT_EQ(sim.aero().jointCount(), 0u);
+  sim.step(1.0 / 60.0);
+}
+
 TEST(Simulation, BodiesWithoutAerodynamicsGetNoForce) {
   Scene scene;
   BodySpec b = testing::sphereBody("s", 0.2, 3.0);

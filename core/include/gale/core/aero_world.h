@@ -138,7 +138,7 @@ struct AeroWorldSettings {
   /// into its own slot.
   unsigned threads = 1;
   /// Step each group of jointed bodies (AeroWorld::setJoints) as one constrained system in the
-  /// stabiliser (docs/aerodynamics.md, "Stability: jointed bodies"). Off: each body as if free.
+  /// stabiliser (docs/aerodynamics.md, "Jointed bodies"). Off: each body as if free.
   bool jointGroups = true;
 };
 
@@ -204,7 +204,7 @@ class AeroWorld {
   /// The threads computeForces uses (>= 1): the setting resolved against the cores when it was
   /// set.
   unsigned threads() const;
-  /// Declares the joints between the bodies' states (docs/aerodynamics.md, "Stability: jointed
+  /// Declares the joints between the bodies' states (docs/aerodynamics.md, "Jointed
   /// bodies"), replacing the previous set (empty spans: none). With them the stabiliser steps
   /// each group of jointed dynamic bodies as one constrained system: a welded or hinged part
   /// then keeps its steady aerodynamic load at game time steps, where a part treated as free

@@ -82,4 +82,9 @@ struct ForceAndTorque {
 ForceAndTorque stabilisedLoad(const StiffLoad& load, const RigidMotion& body, double dt,
                               const Vec3& otherAcceleration);
 
+/// The part of a load's step matrix beyond the body's own mass, M_a + dt T^T J T - dt^2 S_w
+/// (stabilisedLoad), on the generalised velocity (v of the COM; omega): kg, kg m, kg m^2.
+/// A group of jointed bodies sums it per primitive (docs/aerodynamics.md, "Jointed bodies").
+Mat6 loadStepMatrix(const StiffLoad& load, double dt);
+
 }  // namespace gale
